@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(demcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Same binary, same results: no fused multiply-add contraction decided by the optimiser, no
+# fast-math. (Results are bitwise reproducible for any thread count on one build.)
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(DEMCAL_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
+
+set(DEMCAL_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Location of the shared reference data")
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/demcal_version.h @ONLY)
+
+add_subdirectory(solver)
+add_subdirectory(experiments)
+add_subdirectory(calibration)
+add_subdirectory(apps)
+if(DEMCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,2 @@
+add_executable(smoke smoke.cpp)
+target_link_libraries(smoke PRIVATE demcal_solver)

@@ -1,0 +1,2 @@
+add_library(demcal_calibration INTERFACE)
+target_link_libraries(demcal_calibration INTERFACE demcal_experiments)

@@ -1,0 +1,40 @@
+#include "solver/bond.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace demcal {
+
+bool BondParameters::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(youngs_modulus > 0.0) || !std::isfinite(youngs_modulus))
+    return fail("bond youngs_modulus must be > 0");
+  if (!(shear_modulus > 0.0) || !std::isfinite(shear_modulus))
+    return fail("bond shear_modulus must be > 0");
+  if (!(tensile_strength > 0.0) || !std::isfinite(tensile_strength))
+    return fail("bond tensile_strength must be > 0");
+  if (!(shear_strength > 0.0) || !std::isfinite(shear_strength))
+    return fail("bond shear_strength must be > 0");
+  return true;
+}
+
+Bond make_bond(int32_t i, int32_t j, double r_i, double r_j, double distance,
+               const BondParameters& p) {
+  Bond b;
+  b.i = std::min(i, j);
+  b.j = std::max(i, j);
+  const double r_min = std::min(r_i, r_j);
+  const double area = M_PI * r_min * r_min;
+  b.length = p.length == BondLength::kSumOfRadii ? r_i + r_j : distance;
+  b.normal_stiffness = p.youngs_modulus * area / b.length;
+  b.shear_stiffness = p.shear_modulus * area / b.length;
+  b.max_tension = p.tensile_strength * area;
+  b.max_shear = p.shear_strength * area;
+  b.coulomb = p.shear_criterion == BondShearCriterion::kCoulomb;
+  return b;
+}
+
+}  // namespace demcal

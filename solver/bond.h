@@ -1,0 +1,66 @@
+// Breakable bonds between particles (brief, section 4).
+//
+// A bond joins two particles that were in contact (within a gap tolerance) when the bond rule
+// ran. Its cross-section is A = pi r_min^2 with r_min the smaller radius, its length L is
+// r_a + r_b (default) or the centre distance at bonding, and its springs are
+//   K_n = E_b A / L [N/m] (tension only; compression uses the contact law), K_s = G_b A / L [N/m]
+// (incremental shear, no Coulomb limit while intact). It breaks permanently when
+//   tension: K_n (d - L) >= T A,     shear: |F_s| >= C A   (or C A + mu F_n, an option).
+// After breaking the pair is an ordinary frictional contact; a bond never re-forms.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "solver/vec2.h"
+
+namespace demcal {
+
+enum class BondLength { kSumOfRadii, kBondingDistance };
+enum class BondShearCriterion {
+  kStrength,  ///< |F_s| >= C A (the paper)
+  kCoulomb,   ///< |F_s| >= C A + mu max(F_n, 0)
+};
+
+/// Parameters of a bond rule. Units in brackets.
+struct BondParameters {
+  double youngs_modulus = 0.0;    ///< E_b [Pa]
+  double shear_modulus = 0.0;     ///< G_b [Pa]
+  double tensile_strength = 0.0;  ///< T [Pa]
+  double shear_strength = 0.0;    ///< C [Pa]
+  BondLength length = BondLength::kSumOfRadii;
+  BondShearCriterion shear_criterion = BondShearCriterion::kStrength;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// State and constants of one bond. The shear force of an intact bond is the contact's stored
+/// tangential force (World keeps bonded pairs in the pair list while they are intact).
+struct Bond {
+  int32_t i = 0, j = 0;         ///< particle indices, i < j
+  double length = 0.0;          ///< L [m]
+  double normal_stiffness = 0.0;  ///< K_n [N/m]
+  double shear_stiffness = 0.0;   ///< K_s [N/m]
+  double max_tension = 0.0;     ///< T A [N]
+  double max_shear = 0.0;       ///< C A [N]
+  bool coulomb = false;         ///< shear limit C A + mu max(F_n, 0) instead of C A
+  bool intact = true;
+};
+
+enum class BreakMode : uint8_t { kTension = 0, kShear = 1 };
+inline const char* to_string(BreakMode m) { return m == BreakMode::kTension ? "tension" : "shear"; }
+
+/// One recorded bond failure.
+struct BondBreak {
+  int64_t step = 0;
+  int32_t bond = 0;
+  int32_t i = 0, j = 0;
+  Vec2 position;  ///< contact point (midpoint between the centres) [m]
+  BreakMode mode = BreakMode::kTension;
+};
+
+/// Builds the constants of a bond between radii r_i, r_j [m] at centre distance d [m].
+Bond make_bond(int32_t i, int32_t j, double r_i, double r_j, double distance,
+               const BondParameters& p);
+
+}  // namespace demcal

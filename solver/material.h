@@ -1,0 +1,77 @@
+// Materials (per particle group or wall) and the mixing rule that gives the constants of a
+// contact between two materials. Material parameters are kept apart from per-contact state.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace demcal {
+
+enum class ContactLaw {
+  kHertzMindlin,  ///< PFC Hertz-Mindlin of the brief (hertz_mindlin.h)
+  kLinear,        ///< linear springs k_n, k_s [N/m]
+};
+
+enum class DampingType {
+  kNone,
+  kLocal,    ///< PFC local damping: per degree of freedom F <- F - alpha |F| sign(v)
+  kViscous,  ///< velocity damping: v <- v (1 - beta) every step
+};
+
+const char* to_string(ContactLaw law);
+const char* to_string(DampingType d);
+
+struct Material {
+  std::string name;
+  ContactLaw contact = ContactLaw::kHertzMindlin;
+  double shear_modulus = 0.0;     ///< G [Pa] (Hertz-Mindlin)
+  double poisson_ratio = 0.0;     ///< nu [-] (Hertz-Mindlin), in [0, 0.5)
+  double normal_stiffness = 0.0;  ///< k_n [N/m] (linear)
+  double shear_stiffness = 0.0;   ///< k_s [N/m] (linear)
+  double density = 0.0;           ///< rho [kg/m^3]
+  double friction = 0.0;          ///< Coulomb coefficient mu [-]
+  DampingType damping = DampingType::kNone;
+  double damping_coefficient = 0.0;  ///< alpha (local) or beta (viscous) [-]
+  double restitution = 1.0;          ///< normal restitution of the contact dashpot [-]; 1 = none
+
+  /// False with a message when a value is out of range (e.g. negative modulus).
+  bool IsValid(std::string* error) const;
+};
+
+/// Constants of a contact between materials a and b, precomputed once per material pair.
+/// Mixing rule (documented in docs/scene-format.md):
+///   Hertz: G = (G_a + G_b)/2, nu = (nu_a + nu_b)/2 (PFC's mean of the two materials);
+///   linear: k = k_a k_b / (k_a + k_b) (springs in series), for k_n and k_s;
+///   friction = min(mu_a, mu_b); restitution = min(e_a, e_b).
+struct PairConstants {
+  double normal_constant = 0.0;  ///< Hertz C_n [Pa] or linear k_n [N/m]
+  double shear_constant = 0.0;   ///< Hertz C_s [Pa] or linear k_s [N/m]
+  double friction = 0.0;         ///< mu [-]
+  double dashpot = 0.0;          ///< prefactor c of contact_damping.h [-]; 0 = no dashpot
+  double shear_modulus = 0.0;    ///< mixed G [Pa] (Hertz only; for time-step estimates)
+  double poisson_ratio = 0.0;    ///< mixed nu [-]
+};
+
+PairConstants mix_materials(const Material& a, const Material& b);
+
+/// Table of PairConstants for every ordered pair of materials (symmetric).
+class MaterialTable {
+ public:
+  MaterialTable() = default;
+  explicit MaterialTable(std::vector<Material> materials);
+
+  const Material& operator[](int id) const { return materials_[id]; }
+  int size() const { return static_cast<int>(materials_.size()); }
+  const PairConstants& pair(int a, int b) const { return pairs_[a * size() + b]; }
+  const std::vector<Material>& materials() const { return materials_; }
+  /// -1 when there is no material of that name.
+  int find(const std::string& name) const;
+  /// Changes one material's friction and the mixed constants that depend on it.
+  void set_friction(int id, double friction);
+
+ private:
+  std::vector<Material> materials_;
+  std::vector<PairConstants> pairs_;
+};
+
+}  // namespace demcal

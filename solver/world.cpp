@@ -1,0 +1,731 @@
+// Implementation of World: set-up, neighbour list, bonds, stepping, measurements.
+// The per-step kernels are templates (step_kernels.inc) included at the end of this file.
+#include "solver/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "solver/deterministic_sum.h"
+#include "solver/hertz_mindlin.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace demcal {
+
+namespace {
+
+int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+int default_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+std::string fmt_vec(const Vec2& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x << ", " << v.y << ")";
+  return s.str();
+}
+
+}  // namespace
+
+const char* to_string(WorldState s) {
+  switch (s) {
+    case WorldState::kOk: return "ok";
+    case WorldState::kUnstable: return "unstable";
+    case WorldState::kParticleLost: return "particle_lost";
+  }
+  return "?";
+}
+
+bool WorldOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (mass_model == MassModel::kDisc && !(thickness > 0.0))
+    return fail("the disc mass model needs thickness > 0 [m]");
+  if (!is_finite(gravity)) return fail("gravity must be finite");
+  if (!(skin >= 0.0) || !std::isfinite(skin)) return fail("skin must be >= 0 [m]");
+  if (!(domain_margin >= 0.0)) return fail("domain_margin must be >= 0");
+  if (!auto_domain && !(domain.hi.x > domain.lo.x && domain.hi.y > domain.lo.y))
+    return fail("domain must have hi > lo");
+  if (threads < 0) return fail("threads must be >= 0");
+  if (!(max_step_fraction > 0.0)) return fail("max_step_fraction must be > 0");
+  if (!(energy_growth_factor > 1.0)) return fail("energy_growth_factor must be > 1");
+  if (check_every < 1) return fail("check_every must be >= 1");
+  return true;
+}
+
+// Scratch of one thread during rebuild(): the rows of a contiguous block of particles.
+struct World::RowBuffer {
+  std::vector<int32_t> count, j, bond, wcount, wall;
+  std::vector<int32_t> candidates;
+};
+
+World::World(WorldSetup setup)
+    : options_(setup.options),
+      materials_(std::move(setup.materials)),
+      groups_(std::move(setup.groups)),
+      walls_(std::move(setup.walls)) {
+  std::string err;
+  if (!options_.IsValid(&err)) throw std::invalid_argument(err);
+  if (materials_.size() == 0) throw std::invalid_argument("no material defined");
+  for (const Material& m : materials_.materials()) {
+    if (!m.IsValid(&err)) throw std::invalid_argument(err);
+    if (m.contact != materials_[0].contact)
+      throw std::invalid_argument("all materials of a scene must use the same contact law ('" +
+                                  m.name + "' differs from '" + materials_[0].name + "')");
+  }
+  law_ = materials_[0].contact;
+  if (groups_.empty()) groups_.push_back(Group{"default"});
+  for (const LineWall& w : walls_) {
+    if (w.material < 0 || w.material >= materials_.size())
+      throw std::invalid_argument("wall '" + w.name + "' has no valid material");
+    if (!is_finite(w.p1) || !is_finite(w.p2) || !is_finite(w.velocity))
+      throw std::invalid_argument("wall '" + w.name + "' has a non-finite coordinate");
+  }
+  const auto& ps = setup.particles;
+  const std::size_t n = ps.size();
+  if (n == 0) throw std::invalid_argument("the scene has no particles");
+  if (n > static_cast<std::size_t>(std::numeric_limits<int32_t>::max() / 2))
+    throw std::invalid_argument("too many particles");
+  pos_.resize(n);
+  vel_.resize(n);
+  omega_.resize(n);
+  radius_.resize(n);
+  mass_.resize(n);
+  inv_mass_.resize(n);
+  inv_inertia_.resize(n);
+  material_.resize(n);
+  group_.resize(n);
+  colour_.resize(n);
+  fix_.resize(n);
+  active_.assign(n, 1);
+  alpha_.assign(n, 0.0);
+  beta_.assign(n, 0.0);
+  force_own_.assign(n, Vec2{});
+  contact_force_.assign(n, Vec2{});
+  torque_own_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParticleInit& p = ps[i];
+    auto where = [&] { return "particle " + std::to_string(i) + ": "; };
+    if (!(p.radius > 0.0) || !std::isfinite(p.radius))
+      throw std::invalid_argument(where() + "radius must be > 0 and finite");
+    if (!is_finite(p.position) || !is_finite(p.velocity) || !std::isfinite(p.omega))
+      throw std::invalid_argument(where() + "non-finite position or velocity");
+    if (p.material < 0 || p.material >= materials_.size())
+      throw std::invalid_argument(where() + "invalid material index");
+    if (p.group < 0 || p.group >= static_cast<int>(groups_.size()))
+      throw std::invalid_argument(where() + "invalid group index");
+    pos_[i] = p.position;
+    vel_[i] = p.velocity;
+    omega_[i] = options_.rotation ? p.omega : 0.0;
+    radius_[i] = p.radius;
+    material_[i] = p.material;
+    group_[i] = p.group;
+    colour_[i] = p.colour;
+    const Material& mat = materials_[p.material];
+    mass_[i] = particle_mass(options_.mass_model, p.radius, mat.density, options_.thickness);
+    inv_mass_[i] = 1.0 / mass_[i];
+    inv_inertia_[i] = 1.0 / particle_inertia(options_.mass_model, mass_[i], p.radius);
+    const Group& g = groups_[p.group];
+    fix_[i] = g.fix;
+    const DampingType dt = g.damping_override ? g.damping : mat.damping;
+    const double c = g.damping_override ? g.damping_coefficient : mat.damping_coefficient;
+    if (dt == DampingType::kLocal && c > 0.0) {
+      alpha_[i] = c;
+      any_local_ = true;
+    } else if (dt == DampingType::kViscous && c > 0.0) {
+      beta_[i] = c;
+      any_viscous_ = true;
+    }
+    // Fixed components start at their prescribed velocity.
+    if (g.fix & kFixX) vel_[i].x = g.velocity.x;
+    if (g.fix & kFixY) vel_[i].y = g.velocity.y;
+    if (g.fix & kFixSpin) omega_[i] = options_.rotation ? g.spin : 0.0;
+  }
+  for (const Material& m : materials_.materials())
+    if (m.restitution < 1.0) any_dashpot_ = true;
+  num_active_ = static_cast<int>(n);
+  pos_initial_ = pos_;
+  double r_min = radius_[0];
+  for (double r : radius_) r_min = std::min(r_min, r);
+  skin_ = options_.skin > 0.0 ? options_.skin : 0.4 * r_min;
+  threads_ = options_.threads > 0 ? options_.threads : default_threads();
+  thread_breaks_.resize(threads_);
+  row_buffers_.resize(threads_);
+  wall_disp_at_build_.assign(walls_.size(), Vec2{});
+  compute_domain();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!domain_.contains(pos_[i]))
+      throw std::invalid_argument("particle " + std::to_string(i) + " at " + fmt_vec(pos_[i]) +
+                                  " lies outside the domain");
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::compute_domain() {
+  if (!options_.auto_domain) {
+    domain_ = options_.domain;
+    return;
+  }
+  Box b{pos_[0], pos_[0]};
+  auto grow = [&](const Vec2& p, double r) {
+    b.lo.x = std::min(b.lo.x, p.x - r);
+    b.lo.y = std::min(b.lo.y, p.y - r);
+    b.hi.x = std::max(b.hi.x, p.x + r);
+    b.hi.y = std::max(b.hi.y, p.y + r);
+  };
+  for (std::size_t i = 0; i < pos_.size(); ++i) grow(pos_[i], radius_[i]);
+  for (const LineWall& w : walls_) {
+    grow(w.p1, 0.0);
+    grow(w.p2, 0.0);
+  }
+  const double mx = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y) * options_.domain_margin;
+  domain_.lo = b.lo - Vec2{mx, mx};
+  domain_.hi = b.hi + Vec2{mx, mx};
+}
+
+int World::find_group(const std::string& name) const {
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (groups_[g].name == name) return static_cast<int>(g);
+  return -1;
+}
+
+void World::set_friction(int material, double friction) {
+  if (material < 0 || material >= materials_.size() || !(friction >= 0.0))
+    throw std::invalid_argument("set_friction: invalid material or friction");
+  materials_.set_friction(material, friction);
+  need_rebuild_ = true;  // pair constants are refreshed by the rebuild
+}
+
+void World::set_time_step(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be > 0");
+  dt_ = dt;
+  // Kinetic energy below which growth is not judged: every particle moving 1e-3 of its
+  // radius per step.
+  double e = 0.0;
+  for (std::size_t i = 0; i < mass_.size(); ++i) {
+    const double v = 1e-3 * radius_[i] / dt_;
+    e += 0.5 * mass_[i] * v * v;
+  }
+  kinetic_floor_ = e;
+}
+
+// ----------------------------------------------------------------------------------------
+// Neighbour list
+// ----------------------------------------------------------------------------------------
+
+void World::rebuild() {
+  const int n = num_particles();
+  // Cell grid over the domain; cells at least one cut-off wide.
+  double r_max = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (active_[i]) r_max = std::max(r_max, radius_[i]);
+  const double width = domain_.hi.x - domain_.lo.x, height = domain_.hi.y - domain_.lo.y;
+  cell_ = 2.0 * r_max + skin_;
+  // Keep the grid to a few cells per particle even in a very large domain.
+  const double max_cells = 4.0 * n + 64.0;
+  if ((width / cell_) * (height / cell_) > max_cells)
+    cell_ = std::sqrt(width * height / max_cells);
+  ncx_ = std::max(1, static_cast<int>(width / cell_));
+  ncy_ = std::max(1, static_cast<int>(height / cell_));
+  const double cwx = width / ncx_, cwy = height / ncy_;  // >= cell_
+  const int ncell = ncx_ * ncy_;
+  cell_start_.assign(ncell + 1, 0);
+  particle_cell_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i]) {
+      particle_cell_[i] = -1;
+      continue;
+    }
+    int cx = static_cast<int>((pos_[i].x - domain_.lo.x) / cwx);
+    int cy = static_cast<int>((pos_[i].y - domain_.lo.y) / cwy);
+    cx = std::clamp(cx, 0, ncx_ - 1);
+    cy = std::clamp(cy, 0, ncy_ - 1);
+    particle_cell_[i] = cy * ncx_ + cx;
+    ++cell_start_[particle_cell_[i] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(cell_start_[ncell]);
+  {
+    std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (int i = 0; i < n; ++i)
+      if (particle_cell_[i] >= 0) cell_items_[fill[particle_cell_[i]]++] = i;
+  }
+
+  // Old lists, for the history transfer.
+  std::vector<int32_t> old_row = std::move(row_start_), old_j = std::move(pair_j_);
+  std::vector<double> old_shear = std::move(pair_shear_);
+  std::vector<int32_t> old_wrow = std::move(wrow_start_), old_wall = std::move(wc_wall_);
+  std::vector<double> old_wshear = std::move(wc_shear_);
+  const bool have_old = old_row.size() == static_cast<std::size_t>(n) + 1;
+  const bool have_old_w = old_wrow.size() == static_cast<std::size_t>(n) + 1;
+
+  // Intact bonds per particle (as the lower index), sorted by partner.
+  const bool with_bonds = !bonds_.empty();
+  std::vector<int32_t> brow, bidx;
+  if (with_bonds) {
+    brow.assign(n + 1, 0);
+    for (const Bond& b : bonds_)
+      if (b.intact) ++brow[b.i + 1];
+    for (int i = 0; i < n; ++i) brow[i + 1] += brow[i];
+    bidx.resize(brow[n]);
+    std::vector<int32_t> fill(brow.begin(), brow.end() - 1);
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_[k].intact) bidx[fill[bonds_[k].i]++] = static_cast<int32_t>(k);
+    // bonds_ is created in (i, j) order, so each row is sorted by partner.
+  }
+
+  const int nw = static_cast<int>(walls_.size());
+  std::vector<int32_t> block_lo(threads_ + 1);
+  for (int t = 0; t <= threads_; ++t)
+    block_lo[t] = static_cast<int32_t>(static_cast<int64_t>(n) * t / threads_);
+
+  // Blocks of rows are fixed by threads_ alone; each block is one loop iteration.
+#pragma omp parallel for schedule(static, 1) num_threads(threads_)
+  for (int t = 0; t < threads_; ++t) {
+    RowBuffer& rb = row_buffers_[t];
+    const int lo = block_lo[t], hi = block_lo[t + 1];
+    rb.count.assign(hi - lo, 0);
+    rb.wcount.assign(hi - lo, 0);
+    rb.j.clear();
+    rb.bond.clear();
+    rb.wall.clear();
+    for (int i = lo; i < hi; ++i) {
+      if (!active_[i]) continue;
+      const Vec2 xi = pos_[i];
+      const double ri = radius_[i];
+      auto& cand = rb.candidates;
+      cand.clear();
+      const int c = particle_cell_[i];
+      const int cx = c % ncx_, cy = c / ncx_;
+      for (int yy = std::max(0, cy - 1); yy <= std::min(ncy_ - 1, cy + 1); ++yy)
+        for (int xx = std::max(0, cx - 1); xx <= std::min(ncx_ - 1, cx + 1); ++xx) {
+          const int cc = yy * ncx_ + xx;
+          for (int k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
+            const int j = cell_items_[k];
+            if (j <= i) continue;
+            const double cut = ri + radius_[j] + skin_;
+            const Vec2 d = pos_[j] - xi;
+            if (dot(d, d) < cut * cut) cand.push_back(j);
+          }
+        }
+      std::sort(cand.begin(), cand.end());
+      // Merge with intact bonded partners (which stay listed however far apart).
+      const std::size_t start = rb.j.size();
+      int bk = with_bonds ? brow[i] : 0;
+      const int bend = with_bonds ? brow[i + 1] : 0;
+      std::size_t ck = 0;
+      while (ck < cand.size() || bk < bend) {
+        const int jc = ck < cand.size() ? cand[ck] : std::numeric_limits<int>::max();
+        const int jb = bk < bend ? bonds_[bidx[bk]].j : std::numeric_limits<int>::max();
+        if (jb <= jc) {
+          rb.j.push_back(jb);
+          rb.bond.push_back(bidx[bk]);
+          ++bk;
+          if (jb == jc) ++ck;
+        } else {
+          rb.j.push_back(jc);
+          rb.bond.push_back(-1);
+          ++ck;
+        }
+      }
+      rb.count[i - lo] = static_cast<int32_t>(rb.j.size() - start);
+      for (int w = 0; w < nw; ++w) {
+        const Vec2 q = closest_point_on_segment(walls_[w].p1, walls_[w].p2, xi);
+        const Vec2 d = xi - q;
+        const double cut = ri + skin_;
+        if (dot(d, d) < cut * cut) {
+          rb.wall.push_back(w);
+          ++rb.wcount[i - lo];
+        }
+      }
+    }
+  }
+
+  // Concatenate the blocks in order (the result does not depend on the thread count).
+  row_start_.assign(n + 1, 0);
+  wrow_start_.assign(n + 1, 0);
+  for (int t = 0; t < threads_; ++t) {
+    const RowBuffer& rb = row_buffers_[t];
+    for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
+      row_start_[i + 1] = row_start_[i] + rb.count[i - block_lo[t]];
+      wrow_start_[i + 1] = wrow_start_[i] + rb.wcount[i - block_lo[t]];
+    }
+  }
+  const int np = row_start_[n], nwc = wrow_start_[n];
+  pair_j_.resize(np);
+  pair_bond_.resize(np);
+  pair_sum_r_.resize(np);
+  pair_kn_.resize(np);
+  pair_ks_.resize(np);
+  pair_mu_.resize(np);
+  pair_damp_.resize(any_dashpot_ ? np : 0);
+  pair_shear_.assign(np, 0.0);
+  pair_force_.assign(np, PairForce{0.0, 0.0, 0.0});
+  wc_wall_.resize(nwc);
+  wc_shear_.assign(nwc, 0.0);
+  wc_force_.assign(nwc, Vec2{});
+
+#pragma omp parallel for schedule(static, 1) num_threads(threads_)
+  for (int t = 0; t < threads_; ++t) {
+    const RowBuffer& rb = row_buffers_[t];
+    std::size_t k = 0, kw = 0;
+    for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
+      const double ri = radius_[i];
+      int oq = have_old ? old_row[i] : 0;
+      const int oend = have_old ? old_row[i + 1] : 0;
+      for (int p = row_start_[i]; p < row_start_[i + 1]; ++p, ++k) {
+        const int j = rb.j[k];
+        pair_j_[p] = j;
+        pair_bond_[p] = rb.bond[k];
+        const double rj = radius_[j];
+        const PairConstants& pc = materials_.pair(material_[i], material_[j]);
+        pair_sum_r_[p] = ri + rj;
+        pair_mu_[p] = pc.friction;
+        double sq = 1.0;
+        if (law_ == ContactLaw::kHertzMindlin) sq = std::sqrt(hertz::brief_radius(ri, rj));
+        pair_kn_[p] = pc.normal_constant * sq;
+        pair_ks_[p] = pc.shear_constant * sq;
+        if (any_dashpot_) {
+          const double m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
+          const double sn = law_ == ContactLaw::kHertzMindlin ? 1.5 * pair_kn_[p] : pair_kn_[p];
+          pair_damp_[p] = pc.dashpot * std::sqrt(sn * m_eff);
+        }
+        while (oq < oend && old_j[oq] < j) ++oq;
+        if (oq < oend && old_j[oq] == j) pair_shear_[p] = old_shear[oq];
+      }
+      int ow = have_old_w ? old_wrow[i] : 0;
+      const int owend = have_old_w ? old_wrow[i + 1] : 0;
+      for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c, ++kw) {
+        const int w = rb.wall[kw];
+        wc_wall_[c] = w;
+        while (ow < owend && old_wall[ow] < w) ++ow;
+        if (ow < owend && old_wall[ow] == w) wc_shear_[c] = old_wshear[ow];
+      }
+    }
+  }
+
+  // Transposed index: for particle j, the pairs (i, j) in increasing i.
+  trow_start_.assign(n + 1, 0);
+  for (int p = 0; p < np; ++p) ++trow_start_[pair_j_[p] + 1];
+  for (int i = 0; i < n; ++i) trow_start_[i + 1] += trow_start_[i];
+  tpair_.resize(np);
+  {
+    std::vector<int32_t> fill(trow_start_.begin(), trow_start_.end() - 1);
+    for (int i = 0; i < n; ++i)
+      for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) tpair_[fill[pair_j_[p]]++] = p;
+  }
+  pos_at_build_ = pos_;
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_disp_at_build_[w] = walls_[w].displacement;
+  need_rebuild_ = false;
+  ++rebuilds_;
+}
+
+// ----------------------------------------------------------------------------------------
+// Bonds
+// ----------------------------------------------------------------------------------------
+
+int64_t World::create_bonds(const BondRule& rule) {
+  std::string err;
+  if (!rule.parameters.IsValid(&err)) throw std::invalid_argument(err);
+  if (!(rule.gap_tolerance >= 0.0)) throw std::invalid_argument("gap_tolerance must be >= 0");
+  std::vector<char> in_group(groups_.size(), rule.groups.empty() ? 1 : 0);
+  for (int g : rule.groups) {
+    if (g < 0 || g >= static_cast<int>(groups_.size()))
+      throw std::invalid_argument("bond rule names an invalid group");
+    in_group[g] = 1;
+  }
+  const double saved_skin = skin_;
+  skin_ = std::max(skin_, rule.gap_tolerance * 1.0001);
+  rebuild();
+  std::vector<char> bonded_pair;  // existing bonds are kept
+  int64_t made = 0;
+  const int n = num_particles();
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i] || !in_group[group_[i]]) continue;
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) {
+      const int j = pair_j_[p];
+      if (pair_bond_[p] >= 0 || !active_[j] || !in_group[group_[j]]) continue;
+      if (rule.use_region && !(rule.region.contains(pos_[i]) && rule.region.contains(pos_[j])))
+        continue;
+      const double d = norm(pos_[j] - pos_[i]);
+      if (d > radius_[i] + radius_[j] + rule.gap_tolerance) continue;
+      bonds_.push_back(make_bond(i, j, radius_[i], radius_[j], d, rule.parameters));
+      ++made;
+    }
+  }
+  // Keep bonds_ sorted by (i, j) so that rebuild() can merge them row by row.
+  std::stable_sort(bonds_.begin(), bonds_.end(), [](const Bond& a, const Bond& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  bonds_intact_ = 0;
+  for (const Bond& b : bonds_) bonds_intact_ += b.intact ? 1 : 0;
+  skin_ = saved_skin;
+  need_rebuild_ = true;
+  return made;
+}
+
+int World::remove_particles(const std::vector<int>& ids) {
+  int removed = 0;
+  for (int i : ids) {
+    if (i < 0 || i >= num_particles() || !active_[i]) continue;
+    active_[i] = 0;
+    vel_[i] = Vec2{};
+    omega_[i] = 0.0;
+    ++removed;
+  }
+  if (removed == 0) return 0;
+  for (Bond& b : bonds_)
+    if (b.intact && (!active_[b.i] || !active_[b.j])) {
+      b.intact = false;
+      --bonds_intact_;
+    }
+  num_active_ -= removed;
+  need_rebuild_ = true;
+  return removed;
+}
+
+// ----------------------------------------------------------------------------------------
+// Time step
+// ----------------------------------------------------------------------------------------
+
+double World::critical_time_step() {
+  if (need_rebuild_) rebuild();
+  const int n = num_particles();
+  std::vector<double> kn(n, 0.0), kr(n, 0.0);
+  auto add = [&](int i, int j, double k_normal, double k_shear, double a_i, double a_j) {
+    kn[i] += k_normal;
+    kn[j] += k_normal;
+    kr[i] += k_shear * a_i * a_i;
+    kr[j] += k_shear * a_j * a_j;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) {
+      const int j = pair_j_[p];
+      const double d = norm(pos_[j] - pos_[i]);
+      const double un = pair_sum_r_[p] - d;
+      double k_n = 0.0, k_s = 0.0;
+      if (un > 0.0) {
+        if (law_ == ContactLaw::kHertzMindlin) {
+          k_n = 1.5 * pair_kn_[p] * std::sqrt(un);
+          k_s = pair_ks_[p] * std::sqrt(un);
+        } else {
+          k_n = pair_kn_[p];
+          k_s = pair_ks_[p];
+        }
+      }
+      const int b = pair_bond_[p];
+      if (b >= 0 && bonds_[b].intact) {
+        k_n += bonds_[b].normal_stiffness;
+        k_s = bonds_[b].shear_stiffness;
+      }
+      if (k_n > 0.0) add(i, j, k_n, k_s, radius_[i] - 0.5 * std::max(un, 0.0),
+                         radius_[j] - 0.5 * std::max(un, 0.0));
+    }
+    for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
+      const LineWall& w = walls_[wc_wall_[c]];
+      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      if (un <= 0.0) continue;
+      const PairConstants& pc = materials_.pair(material_[i], w.material);
+      double k_n = pc.normal_constant, k_s = pc.shear_constant;
+      if (law_ == ContactLaw::kHertzMindlin) {
+        const double s = std::sqrt(2.0 * radius_[i] * un);
+        k_n *= 1.5 * s;
+        k_s *= s;
+      }
+      kn[i] += k_n;
+      kr[i] += k_s * radius_[i] * radius_[i];
+    }
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i] || (fix_[i] & (kFixX | kFixY)) == (kFixX | kFixY)) continue;
+    const Material& m = materials_[material_[i]];
+    if (kn[i] > 0.0) {
+      dt = std::min(dt, std::sqrt(mass_[i] / kn[i]));
+      if (options_.rotation && kr[i] > 0.0)
+        dt = std::min(dt, std::sqrt(1.0 / (inv_inertia_[i] * kr[i])));
+    } else if (law_ == ContactLaw::kHertzMindlin) {
+      dt = std::min(dt, hertz::rayleigh_time_step(radius_[i], m.density, m.shear_modulus,
+                                                  m.poisson_ratio));
+    } else {
+      dt = std::min(dt, std::sqrt(mass_[i] / m.normal_stiffness));
+    }
+  }
+  return dt;
+}
+
+// ----------------------------------------------------------------------------------------
+// Stepping
+// ----------------------------------------------------------------------------------------
+
+bool World::step() {
+  if (!status_.ok()) return false;
+  if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
+  if (need_rebuild_) rebuild();
+  dispatch_pair_forces();
+  dispatch_integrate();
+  finish_step();
+  return status_.ok();
+}
+
+void World::finish_step() {
+  // Resultant forces on line walls, summed in contact order; then move the walls.
+  for (LineWall& w : walls_) w.force = Vec2{};
+  for (std::size_t c = 0; c < wc_wall_.size(); ++c) walls_[wc_wall_[c]].force -= wc_force_[c];
+  for (LineWall& w : walls_) {
+    const Vec2 d = w.velocity * dt_;
+    w.p1 += d;
+    w.p2 += d;
+    w.displacement += d;
+  }
+  // Bond breaks of this step, in bond order.
+  std::size_t nb = 0;
+  for (auto& tb : thread_breaks_) nb += tb.size();
+  if (nb > 0) {
+    const std::size_t first = breaks_.size();
+    for (auto& tb : thread_breaks_) {
+      breaks_.insert(breaks_.end(), tb.begin(), tb.end());
+      tb.clear();
+    }
+    std::sort(breaks_.begin() + static_cast<std::ptrdiff_t>(first), breaks_.end(),
+              [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
+    bonds_intact_ -= static_cast<int64_t>(nb);
+  }
+  ++step_;
+}
+
+// ----------------------------------------------------------------------------------------
+// Measurements
+// ----------------------------------------------------------------------------------------
+
+double World::kinetic_energy() const {
+  return deterministic_sum(pos_.size(), [&](std::size_t i) {
+    if (!active_[i]) return 0.0;
+    return 0.5 * mass_[i] * dot(vel_[i], vel_[i]) + 0.5 * omega_[i] * omega_[i] / inv_inertia_[i];
+  });
+}
+
+ContactStats World::contact_stats() const {
+  ContactStats s;
+  const int n = num_particles();
+  for (int i = 0; i < n; ++i) {
+    for (int p = row_start_.empty() ? 0 : row_start_[i]; !row_start_.empty() && p < row_start_[i + 1]; ++p) {
+      const double un = pair_sum_r_[p] - norm(pos_[pair_j_[p]] - pos_[i]);
+      if (un > 0.0) {
+        ++s.contacts;
+        s.max_overlap = std::max(s.max_overlap, un);
+      }
+    }
+    if (wrow_start_.empty()) continue;
+    for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
+      const LineWall& w = walls_[wc_wall_[c]];
+      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      if (un > 0.0) {
+        ++s.wall_contacts;
+        s.max_overlap = std::max(s.max_overlap, un);
+      }
+    }
+  }
+  return s;
+}
+
+EnergyBreakdown World::energy() const {
+  EnergyBreakdown e;
+  const int n = num_particles();
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i]) continue;
+    e.kinetic_translation += 0.5 * mass_[i] * dot(vel_[i], vel_[i]);
+    e.kinetic_rotation += 0.5 * omega_[i] * omega_[i] / inv_inertia_[i];
+    e.gravity_potential -= mass_[i] * dot(options_.gravity, pos_[i]);
+  }
+  if (row_start_.empty()) return e;
+  const bool hertz = law_ == ContactLaw::kHertzMindlin;
+  for (int i = 0; i < n; ++i) {
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) {
+      const double d = norm(pos_[pair_j_[p]] - pos_[i]);
+      const double un = pair_sum_r_[p] - d;
+      const int b = pair_bond_[p];
+      const bool bonded = b >= 0 && bonds_[b].intact;
+      if (un > 0.0) {
+        e.normal_elastic += hertz ? 0.4 * pair_kn_[p] * un * un * std::sqrt(un)
+                                  : 0.5 * pair_kn_[p] * un * un;
+      }
+      double ks = 0.0;
+      if (bonded) {
+        ks = bonds_[b].shear_stiffness;
+        const double stretch = d - bonds_[b].length;
+        if (stretch > 0.0) e.bond_elastic += 0.5 * bonds_[b].normal_stiffness * stretch * stretch;
+      } else if (un > 0.0) {
+        ks = hertz ? pair_ks_[p] * std::sqrt(un) : pair_ks_[p];
+      }
+      if (ks > 0.0) e.shear_elastic += 0.5 * pair_shear_[p] * pair_shear_[p] / ks;
+    }
+    for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
+      const LineWall& w = walls_[wc_wall_[c]];
+      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      if (un <= 0.0) continue;
+      const PairConstants& pc = materials_.pair(material_[i], w.material);
+      if (hertz) {
+        const double sq = std::sqrt(2.0 * radius_[i]);
+        e.normal_elastic += 0.4 * pc.normal_constant * sq * un * un * std::sqrt(un);
+        const double ks = pc.shear_constant * sq * std::sqrt(un);
+        if (ks > 0.0) e.shear_elastic += 0.5 * wc_shear_[c] * wc_shear_[c] / ks;
+      } else {
+        e.normal_elastic += 0.5 * pc.normal_constant * un * un;
+        if (pc.shear_constant > 0.0)
+          e.shear_elastic += 0.5 * wc_shear_[c] * wc_shear_[c] / pc.shear_constant;
+      }
+    }
+  }
+  return e;
+}
+
+Vec2 World::group_contact_force(int group) const {
+  Vec2 f;
+  for (int i = 0; i < num_particles(); ++i)
+    if (active_[i] && group_[i] == group) f += contact_force_[i];
+  return f;
+}
+
+std::vector<ContactView> World::contacts() const {
+  std::vector<ContactView> out;
+  if (row_start_.empty()) return out;
+  for (int i = 0; i < num_particles(); ++i)
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) {
+      const int j = pair_j_[p];
+      const Vec2 dx = pos_[j] - pos_[i];
+      const double d = norm(dx);
+      const double un = pair_sum_r_[p] - d;
+      const int b = pair_bond_[p];
+      const bool bonded = b >= 0 && bonds_[b].intact;
+      if (un <= 0.0 && !bonded) continue;
+      out.push_back(ContactView{i, j, dx * (1.0 / d), Vec2{pair_force_[p].fx, pair_force_[p].fy},
+                                un, bonded});
+    }
+  return out;
+}
+
+}  // namespace demcal
+
+#include "solver/step_kernels.inc"

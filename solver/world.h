@@ -1,0 +1,286 @@
+// The DEM world: particles, groups, line walls, contacts and bonds, advanced by leapfrog steps.
+//
+// Usage:
+//   WorldSetup setup;               // fill options, materials, groups, particles, walls
+//   World world(std::move(setup));  // throws std::invalid_argument on invalid input
+//   world.create_bonds(rule);       // optional
+//   world.set_time_step(0.2 * world.critical_time_step());
+//   while (world.status().ok() && world.step_count() < n) world.step();
+//
+// Physics (see conventions.h for signs): contact forces from the Hertz-Mindlin or linear law
+// with incremental tangential force and Coulomb limit, optional normal dashpot; breakable
+// bonds; gravity; local or viscous damping per particle (from its material or group);
+// prescribed velocities for fixed degrees of freedom; line walls with prescribed velocity.
+//
+// Performance and determinism: a half pair list (i < j) in CSR form built from a cell grid
+// with a skin and rebuilt when a particle has moved more than half the skin; contact history
+// carried across rebuilds. Each step computes pair forces in parallel over rows (each pair is
+// owned by its row), then every particle gathers its forces in a fixed order (own pairs by j,
+// wall contacts, pairs where it is the second particle by i). No floating-point atomics, no
+// thread-dependent reductions: results are bitwise identical for any number of threads.
+// The step is a template over the features a scene uses (contact law, bonds, rotation,
+// dashpot, damping, gravity), so a scene does not pay for physics it does not use.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "solver/bond.h"
+#include "solver/group.h"
+#include "solver/line_wall.h"
+#include "solver/mass_model.h"
+#include "solver/material.h"
+#include "solver/vec2.h"
+
+namespace demcal {
+
+struct Box {
+  Vec2 lo, hi;  ///< [m]
+  bool contains(const Vec2& p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
+};
+
+enum class LostParticlePolicy {
+  kStop,    ///< a particle leaving the domain ends the run (status kParticleLost)
+  kRemove,  ///< the particle is deactivated (its bonds are removed) and the run goes on
+};
+
+struct WorldOptions {
+  MassModel mass_model = MassModel::kSphere;
+  double thickness = 0.0;   ///< [m] out-of-plane thickness, required by the disc mass model
+  Vec2 gravity;             ///< [m/s^2]
+  double skin = 0.0;        ///< neighbour skin [m]; 0 = 0.4 x smallest radius
+  bool auto_domain = true;  ///< domain = bounding box of particles and walls, grown by
+  double domain_margin = 0.5;  ///<   this fraction of its size on every side [-]
+  Box domain;               ///< [m] used when auto_domain is false
+  LostParticlePolicy lost_particles = LostParticlePolicy::kStop;
+  bool rotation = true;     ///< false: spins stay zero (no torques computed)
+  int threads = 0;          ///< OpenMP threads; 0 = the OpenMP default
+  // Stability checks (each failing check stops the run with status kUnstable).
+  double max_step_fraction = 0.25;   ///< max displacement in one step [radius]
+  double energy_growth_factor = 1e4; ///< max kinetic energy ratio between two checks [-]
+  int check_every = 100;             ///< steps between kinetic-energy checks
+
+  bool IsValid(std::string* error) const;
+};
+
+/// A particle as given by the scene.
+struct ParticleInit {
+  Vec2 position;        ///< [m]
+  Vec2 velocity;        ///< [m/s]
+  double omega = 0.0;   ///< [rad/s]
+  double radius = 0.0;  ///< [m]
+  int material = 0;
+  int group = 0;
+  int colour = 0;
+};
+
+struct WorldSetup {
+  WorldOptions options;
+  std::vector<Material> materials;
+  std::vector<Group> groups;
+  std::vector<ParticleInit> particles;
+  std::vector<LineWall> walls;
+};
+
+/// Which pairs the bond rule joins: both particles in one of the selected groups, centre
+/// distance <= r_i + r_j + gap_tolerance, and (optionally) both centres in a region.
+struct BondRule {
+  std::vector<int> groups;      ///< group indices; empty = all groups
+  double gap_tolerance = 0.0;   ///< [m]
+  bool use_region = false;
+  Box region;                   ///< [m]
+  BondParameters parameters;
+};
+
+enum class WorldState {
+  kOk,
+  kUnstable,      ///< non-finite value, too large a step, or energy growth
+  kParticleLost,  ///< a particle left the domain (policy kStop)
+};
+const char* to_string(WorldState s);
+
+struct WorldStatus {
+  WorldState state = WorldState::kOk;
+  std::string message;
+  int64_t step = 0;       ///< step at which the problem was found
+  int32_t particle = -1;  ///< offending particle, if any
+  Vec2 position;          ///< its position [m]
+  bool ok() const { return state == WorldState::kOk; }
+};
+
+/// Counters for the time series.
+struct ContactStats {
+  int64_t contacts = 0;        ///< particle-particle pairs with overlap > 0 (bonded or not)
+  int64_t wall_contacts = 0;   ///< particle-line wall contacts with overlap > 0
+  double max_overlap = 0.0;    ///< [m] over both kinds
+};
+
+struct EnergyBreakdown {
+  double kinetic_translation = 0.0;  ///< [J]
+  double kinetic_rotation = 0.0;     ///< [J]
+  double normal_elastic = 0.0;       ///< [J] contact normal springs (Hertz: 2/5 F_n U_n)
+  double shear_elastic = 0.0;        ///< [J] F_s^2 / (2 k_s) over contacts and bonds
+  double bond_elastic = 0.0;         ///< [J] tension springs of intact bonds
+  double gravity_potential = 0.0;    ///< [J] -m g . x (zero at the origin)
+  double total() const {
+    return kinetic_translation + kinetic_rotation + normal_elastic + shear_elastic +
+           bond_elastic + gravity_potential;
+  }
+};
+
+/// One particle-particle contact (or intact bond) as seen by measurements.
+struct ContactView {
+  int32_t i, j;
+  Vec2 normal;          ///< unit, from i to j
+  Vec2 force_on_i;      ///< [N]
+  double overlap;       ///< U_n [m] (negative for a stretched bond)
+  bool bonded;
+};
+
+class World {
+ public:
+  explicit World(WorldSetup setup);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // --- set-up ---------------------------------------------------------------------------
+  /// Creates bonds by the rule; returns how many. Call before stepping (or between steps).
+  int64_t create_bonds(const BondRule& rule);
+  /// Changes a material's friction (e.g. 0 while settling, then the working value).
+  void set_friction(int material, double friction);
+  /// PFC-style estimate [s]: min over free particles of sqrt(m / sum k_n) at the current
+  /// contacts (tangent stiffness; bonds add K_n), and of the rotational analogue; a particle
+  /// without contact uses the Rayleigh step (Hertz) or sqrt(m / k_n) (linear).
+  double critical_time_step();
+  void set_time_step(double dt);
+  double time_step() const { return dt_; }
+
+  // --- stepping -------------------------------------------------------------------------
+  /// One leapfrog step. Returns false (and sets status()) when the run went unstable or lost
+  /// a particle; the state is then that of the failing step and should not be written out.
+  bool step();
+  const WorldStatus& status() const { return status_; }
+  int64_t step_count() const { return step_; }
+  double time() const { return static_cast<double>(step_) * dt_; }
+  int threads() const { return threads_; }
+  int64_t rebuild_count() const { return rebuilds_; }
+
+  // --- state ----------------------------------------------------------------------------
+  int num_particles() const { return static_cast<int>(radius_.size()); }
+  int num_active() const { return num_active_; }
+  const std::vector<Vec2>& positions() const { return pos_; }
+  const std::vector<Vec2>& velocities() const { return vel_; }
+  const std::vector<double>& spins() const { return omega_; }
+  const std::vector<double>& radii() const { return radius_; }
+  const std::vector<double>& masses() const { return mass_; }
+  const std::vector<int>& particle_groups() const { return group_; }
+  const std::vector<int>& particle_materials() const { return material_; }
+  const std::vector<int>& colours() const { return colour_; }
+  bool active(int i) const { return active_[i] != 0; }
+  const std::vector<Vec2>& initial_positions() const { return pos_initial_; }
+  /// Removes (deactivates) particles; their bonds are dropped. Returns how many.
+  int remove_particles(const std::vector<int>& ids);
+
+  std::vector<Group>& groups() { return groups_; }
+  const std::vector<Group>& groups() const { return groups_; }
+  int find_group(const std::string& name) const;
+  std::vector<LineWall>& walls() { return walls_; }
+  const std::vector<LineWall>& walls() const { return walls_; }
+  const MaterialTable& materials() const { return materials_; }
+  const WorldOptions& options() const { return options_; }
+  const Box& domain() const { return domain_; }
+
+  const std::vector<Bond>& bonds() const { return bonds_; }
+  int64_t bonds_intact() const { return bonds_intact_; }
+  const std::vector<BondBreak>& bond_breaks() const { return breaks_; }
+
+  // --- measurements (deterministic, any thread count) ---------------------------------
+  double kinetic_energy() const;
+  EnergyBreakdown energy() const;
+  ContactStats contact_stats() const;
+  /// Sum of the contact forces [N] on the particles of a group (e.g. a particle wall).
+  Vec2 group_contact_force(int group) const;
+  /// Contacts with overlap > 0 and intact bonds, in pair-list order.
+  std::vector<ContactView> contacts() const;
+  /// Contact force [N] on each particle from the last step (without gravity or damping).
+  const std::vector<Vec2>& contact_forces() const { return contact_force_; }
+
+  // --- checkpoint -----------------------------------------------------------------------
+  /// Writes the complete dynamic state (binary). A world built from the same setup and bonds
+  /// and then given load_state() continues bitwise identically.
+  void save_state(std::ostream& out) const;
+  /// Throws std::runtime_error on a file that does not match this world.
+  void load_state(std::istream& in);
+
+ private:
+  void rebuild();
+  template <ContactLaw kLaw, bool kBonds, bool kRotation, bool kDashpot>
+  void compute_pair_forces();
+  template <bool kRotation, bool kLocal, bool kViscous, bool kGravity>
+  void gather_and_integrate();
+  void dispatch_pair_forces();
+  void dispatch_integrate();
+  void finish_step();
+  void compute_domain();
+
+  WorldOptions options_;
+  MaterialTable materials_;
+  std::vector<Group> groups_;
+  std::vector<LineWall> walls_;
+  Box domain_;
+  int threads_ = 1;
+  double dt_ = 0.0;
+  int64_t step_ = 0;
+  int64_t rebuilds_ = 0;
+  WorldStatus status_;
+  ContactLaw law_ = ContactLaw::kHertzMindlin;
+
+  // Particles (structure of arrays, index = id).
+  std::vector<Vec2> pos_, vel_, pos_initial_, pos_at_build_;
+  std::vector<double> omega_, radius_, mass_, inv_mass_, inv_inertia_;
+  std::vector<int> material_, group_, colour_;
+  std::vector<uint8_t> fix_, active_;
+  std::vector<double> alpha_, beta_;  // local / viscous damping per particle
+  std::vector<Vec2> force_own_, contact_force_;
+  std::vector<double> torque_own_;
+  int num_active_ = 0;
+  bool any_local_ = false, any_viscous_ = false, any_dashpot_ = false;
+
+  // Pair list (CSR by i; j > i).
+  std::vector<int32_t> row_start_, pair_j_, pair_bond_;
+  std::vector<double> pair_sum_r_, pair_kn_, pair_ks_, pair_mu_, pair_damp_, pair_shear_;
+  struct PairForce { double fx, fy, torque_j; };
+  std::vector<PairForce> pair_force_;
+  std::vector<int32_t> trow_start_, tpair_;  // transposed: pairs where particle is j
+  // Wall contacts (CSR by particle).
+  std::vector<int32_t> wrow_start_, wc_wall_;
+  std::vector<double> wc_shear_;
+  std::vector<Vec2> wc_force_;
+  bool need_rebuild_ = true;
+  double skin_ = 0.0;
+  std::vector<Vec2> wall_disp_at_build_;
+
+  // Bonds: list, per-particle CSR of (partner, bond) for intact bonds at the last rebuild.
+  std::vector<Bond> bonds_;
+  int64_t bonds_intact_ = 0;
+  std::vector<BondBreak> breaks_;
+  std::vector<std::vector<BondBreak>> thread_breaks_;
+
+  // Cell grid.
+  int ncx_ = 0, ncy_ = 0;
+  double cell_ = 0.0;
+  std::vector<int32_t> cell_start_, cell_items_, particle_cell_;
+  struct RowBuffer;  // per-thread scratch of rebuild()
+  std::vector<RowBuffer> row_buffers_;
+
+  // Stability bookkeeping.
+  double last_kinetic_ = -1.0;
+  double kinetic_floor_ = 0.0;
+};
+
+}  // namespace demcal

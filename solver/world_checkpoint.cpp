@@ -1,0 +1,180 @@
+// Checkpoint of a World: the complete dynamic state in a small binary format.
+//
+// Layout (little-endian, as the machine writes it): magic "DEMCALCK", format version, then
+// counts and arrays. Contact history is stored as (i, j, shear force) for every listed pair
+// with a non-zero stored force, so a restarted world rebuilds its neighbour list and carries
+// the history over exactly as an uninterrupted run would: the forces, and hence every later
+// state, are bitwise identical.
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "solver/world.h"
+
+namespace demcal {
+
+namespace {
+
+constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'A', 'L', 'C', 'K'};
+constexpr uint32_t kVersion = 1;
+
+template <class T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vec(std::ostream& o, const std::vector<T>& v) {
+  put<uint64_t>(o, v.size());
+  if (!v.empty()) o.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+}
+template <class T>
+T get(std::istream& in) {
+  T v{};
+  in.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!in) throw std::runtime_error("checkpoint is truncated");
+  return v;
+}
+template <class T>
+std::vector<T> get_vec(std::istream& in, uint64_t expected = UINT64_MAX) {
+  const uint64_t n = get<uint64_t>(in);
+  if (expected != UINT64_MAX && n != expected)
+    throw std::runtime_error("checkpoint does not match this scene (array of " +
+                             std::to_string(n) + " items, expected " + std::to_string(expected) +
+                             ")");
+  if (n > (uint64_t{1} << 34)) throw std::runtime_error("checkpoint is corrupt");
+  std::vector<T> v(n);
+  if (n) in.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
+  if (!in) throw std::runtime_error("checkpoint is truncated");
+  return v;
+}
+
+}  // namespace
+
+void World::save_state(std::ostream& out) const {
+  out.write(kMagic, sizeof(kMagic));
+  put(out, kVersion);
+  put<int64_t>(out, step_);
+  put<double>(out, dt_);
+  put<double>(out, last_kinetic_);
+  put_vec(out, pos_);
+  put_vec(out, vel_);
+  put_vec(out, omega_);
+  put_vec(out, active_);
+  // Group motion and wall state (a servo may have changed them).
+  put<uint64_t>(out, groups_.size());
+  for (const Group& g : groups_) {
+    put(out, g.velocity);
+    put(out, g.spin);
+  }
+  put<uint64_t>(out, walls_.size());
+  for (const LineWall& w : walls_) {
+    put(out, w.p1);
+    put(out, w.p2);
+    put(out, w.velocity);
+    put(out, w.displacement);
+    put(out, w.force);
+  }
+  std::vector<double> friction;
+  for (const Material& m : materials_.materials()) friction.push_back(m.friction);
+  put_vec(out, friction);
+  put_vec(out, bonds_);
+  put_vec(out, breaks_);
+  // Contact history.
+  std::vector<int32_t> hi, hj;
+  std::vector<double> hs;
+  const int n = num_particles();
+  if (!row_start_.empty())
+    for (int i = 0; i < n; ++i)
+      for (int p = row_start_[i]; p < row_start_[i + 1]; ++p)
+        if (pair_shear_[p] != 0.0) {
+          hi.push_back(i);
+          hj.push_back(pair_j_[p]);
+          hs.push_back(pair_shear_[p]);
+        }
+  put_vec(out, hi);
+  put_vec(out, hj);
+  put_vec(out, hs);
+  std::vector<int32_t> wi, ww;
+  std::vector<double> ws;
+  if (!wrow_start_.empty())
+    for (int i = 0; i < n; ++i)
+      for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c)
+        if (wc_shear_[c] != 0.0) {
+          wi.push_back(i);
+          ww.push_back(wc_wall_[c]);
+          ws.push_back(wc_shear_[c]);
+        }
+  put_vec(out, wi);
+  put_vec(out, ww);
+  put_vec(out, ws);
+  if (!out) throw std::runtime_error("could not write the checkpoint");
+}
+
+void World::load_state(std::istream& in) {
+  char magic[8];
+  in.read(magic, sizeof(magic));
+  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
+    throw std::runtime_error("not a demcal checkpoint");
+  if (get<uint32_t>(in) != kVersion) throw std::runtime_error("unsupported checkpoint version");
+  const std::size_t n = radius_.size();
+  step_ = get<int64_t>(in);
+  dt_ = get<double>(in);
+  last_kinetic_ = get<double>(in);
+  pos_ = get_vec<Vec2>(in, n);
+  vel_ = get_vec<Vec2>(in, n);
+  omega_ = get_vec<double>(in, n);
+  active_ = get_vec<uint8_t>(in, n);
+  if (get<uint64_t>(in) != groups_.size())
+    throw std::runtime_error("checkpoint does not match this scene (groups)");
+  for (Group& g : groups_) {
+    g.velocity = get<Vec2>(in);
+    g.spin = get<double>(in);
+  }
+  if (get<uint64_t>(in) != walls_.size())
+    throw std::runtime_error("checkpoint does not match this scene (walls)");
+  for (LineWall& w : walls_) {
+    w.p1 = get<Vec2>(in);
+    w.p2 = get<Vec2>(in);
+    w.velocity = get<Vec2>(in);
+    w.displacement = get<Vec2>(in);
+    w.force = get<Vec2>(in);
+  }
+  const auto friction = get_vec<double>(in, materials_.size());
+  for (int m = 0; m < materials_.size(); ++m)
+    if (materials_[m].friction != friction[m]) materials_.set_friction(m, friction[m]);
+  bonds_ = get_vec<Bond>(in);
+  breaks_ = get_vec<BondBreak>(in);
+  bonds_intact_ = 0;
+  for (const Bond& b : bonds_) bonds_intact_ += b.intact ? 1 : 0;
+  num_active_ = 0;
+  for (uint8_t a : active_) num_active_ += a ? 1 : 0;
+  const auto hi = get_vec<int32_t>(in);
+  const auto hj = get_vec<int32_t>(in, hi.size());
+  const auto hs = get_vec<double>(in, hi.size());
+  const auto wi = get_vec<int32_t>(in);
+  const auto ww = get_vec<int32_t>(in, wi.size());
+  const auto ws = get_vec<double>(in, wi.size());
+  // Present the saved history as the "old" lists of the next rebuild, which transfers it.
+  row_start_.assign(n + 1, 0);
+  for (int32_t i : hi) {
+    if (i < 0 || static_cast<std::size_t>(i) >= n) throw std::runtime_error("checkpoint is corrupt");
+    ++row_start_[i + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+  pair_j_ = hj;
+  pair_shear_ = hs;  // saved in row order, so already grouped by i and sorted by j
+  wrow_start_.assign(n + 1, 0);
+  for (int32_t i : wi) {
+    if (i < 0 || static_cast<std::size_t>(i) >= n) throw std::runtime_error("checkpoint is corrupt");
+    ++wrow_start_[i + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) wrow_start_[i + 1] += wrow_start_[i];
+  wc_wall_ = ww;
+  wc_shear_ = ws;
+  status_ = WorldStatus{};
+  set_time_step(dt_);
+  rebuild();
+}
+
+}  // namespace demcal
