@@ -72,7 +72,9 @@ void World::compute_pair_forces() {
 #pragma omp parallel num_threads(threads_)
   {
     std::vector<BondBreak>& my_breaks = thread_breaks_[thread_id()];
-#pragma omp for schedule(static)
+    // Dynamic schedule: rows differ in cost (dense pile vs. free fall); every row's result is
+    // independent of the thread that computes it.
+#pragma omp for schedule(dynamic, 256)
     for (int i = 0; i < n; ++i) {
       Vec2 fi{0.0, 0.0};
       double ti = 0.0;
@@ -217,7 +219,7 @@ void World::gather_and_integrate() {
   int lost = std::numeric_limits<int>::max();
   double max_disp2 = 0.0;
 
-#pragma omp parallel for schedule(static) num_threads(threads_) \
+#pragma omp parallel for schedule(dynamic, 512) num_threads(threads_) \
     reduction(min : bad, lost) reduction(max : max_disp2)
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
@@ -292,10 +294,10 @@ void World::gather_and_integrate() {
     const double moved = norm(vel_[bad] * dt) / radius_[bad];
     status_.state = WorldState::kUnstable;
     status_.step = step_;
-    status_.particle = bad;
+    status_.particle = id_of_[bad];
     status_.position = pos_[bad];
     std::ostringstream s;
-    s << "particle " << bad << " at " << fmt_vec(pos_[bad]) << " moved " << moved
+    s << "particle " << id_of_[bad] << " at " << fmt_vec(pos_[bad]) << " moved " << moved
       << " radii in one step (limit " << options_.max_step_fraction
       << ") or has a non-finite state at step " << step_
       << "; reduce the time step (dt = " << dt_ << " s)";
@@ -306,16 +308,16 @@ void World::gather_and_integrate() {
     if (options_.lost_particles == LostParticlePolicy::kStop) {
       status_.state = WorldState::kParticleLost;
       status_.step = step_;
-      status_.particle = lost;
+      status_.particle = id_of_[lost];
       status_.position = pos_[lost];
-      status_.message = "particle " + std::to_string(lost) + " left the domain at " +
+      status_.message = "particle " + std::to_string(id_of_[lost]) + " left the domain at " +
                         fmt_vec(pos_[lost]) + " at step " + std::to_string(step_);
       return;
     }
     std::vector<int> out;
     for (int i = 0; i < n; ++i)
       if (active_[i] && !dom.contains(pos_[i])) out.push_back(i);
-    remove_particles(out);
+    remove_internal(out);
   }
   // Rebuild when a pair may have closed the skin: two particles, or a particle and a wall.
   const double max_disp = std::sqrt(max_disp2);

@@ -122,6 +122,8 @@ World::World(WorldSetup setup)
   force_own_.assign(n, Vec2{});
   contact_force_.assign(n, Vec2{});
   torque_own_.assign(n, 0.0);
+  double r_max = 0.0;
+  Vec2 lo = ps[0].position, hi = ps[0].position;
   for (std::size_t i = 0; i < n; ++i) {
     const ParticleInit& p = ps[i];
     auto where = [&] { return "particle " + std::to_string(i) + ": "; };
@@ -133,49 +135,90 @@ World::World(WorldSetup setup)
       throw std::invalid_argument(where() + "invalid material index");
     if (p.group < 0 || p.group >= static_cast<int>(groups_.size()))
       throw std::invalid_argument(where() + "invalid group index");
-    pos_[i] = p.position;
-    vel_[i] = p.velocity;
-    omega_[i] = options_.rotation ? p.omega : 0.0;
-    radius_[i] = p.radius;
-    material_[i] = p.material;
-    group_[i] = p.group;
-    colour_[i] = p.colour;
+    r_max = std::max(r_max, p.radius);
+    lo.x = std::min(lo.x, p.position.x);
+    lo.y = std::min(lo.y, p.position.y);
+    hi.x = std::max(hi.x, p.position.x);
+    hi.y = std::max(hi.y, p.position.y);
+  }
+  // Internal order: Morton (Z) order of a grid of cells 2 r_max wide, ties by id. Neighbours
+  // in space are then neighbours in memory, which makes the pair loops cache friendly.
+  {
+    const double cell = std::max(2.0 * r_max, std::max(hi.x - lo.x, hi.y - lo.y) / 65535.0);
+    std::vector<uint64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto cx = static_cast<uint32_t>((ps[i].position.x - lo.x) / cell);
+      const auto cy = static_cast<uint32_t>((ps[i].position.y - lo.y) / cell);
+      uint64_t k = 0;
+      for (int b = 0; b < 16; ++b) {
+        k |= static_cast<uint64_t>((cx >> b) & 1u) << (2 * b);
+        k |= static_cast<uint64_t>((cy >> b) & 1u) << (2 * b + 1);
+      }
+      key[i] = k;
+    }
+    id_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id_of_[i] = static_cast<int32_t>(i);
+    std::stable_sort(id_of_.begin(), id_of_.end(),
+                     [&](int32_t a, int32_t b) { return key[a] < key[b]; });
+    index_of_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) index_of_[id_of_[k]] = static_cast<int32_t>(k);
+  }
+  radius_by_id_.resize(n);
+  mass_by_id_.resize(n);
+  group_by_id_.resize(n);
+  material_by_id_.resize(n);
+  colour_by_id_.resize(n);
+  pos_initial_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ParticleInit& p = ps[id_of_[k]];
+    pos_[k] = p.position;
+    vel_[k] = p.velocity;
+    omega_[k] = options_.rotation ? p.omega : 0.0;
+    radius_[k] = p.radius;
+    material_[k] = p.material;
+    group_[k] = p.group;
+    colour_[k] = p.colour;
     const Material& mat = materials_[p.material];
-    mass_[i] = particle_mass(options_.mass_model, p.radius, mat.density, options_.thickness);
-    inv_mass_[i] = 1.0 / mass_[i];
-    inv_inertia_[i] = 1.0 / particle_inertia(options_.mass_model, mass_[i], p.radius);
+    mass_[k] = particle_mass(options_.mass_model, p.radius, mat.density, options_.thickness);
+    inv_mass_[k] = 1.0 / mass_[k];
+    inv_inertia_[k] = 1.0 / particle_inertia(options_.mass_model, mass_[k], p.radius);
     const Group& g = groups_[p.group];
-    fix_[i] = g.fix;
+    fix_[k] = g.fix;
     const DampingType dt = g.damping_override ? g.damping : mat.damping;
     const double c = g.damping_override ? g.damping_coefficient : mat.damping_coefficient;
     if (dt == DampingType::kLocal && c > 0.0) {
-      alpha_[i] = c;
+      alpha_[k] = c;
       any_local_ = true;
     } else if (dt == DampingType::kViscous && c > 0.0) {
-      beta_[i] = c;
+      beta_[k] = c;
       any_viscous_ = true;
     }
     // Fixed components start at their prescribed velocity.
-    if (g.fix & kFixX) vel_[i].x = g.velocity.x;
-    if (g.fix & kFixY) vel_[i].y = g.velocity.y;
-    if (g.fix & kFixSpin) omega_[i] = options_.rotation ? g.spin : 0.0;
+    if (g.fix & kFixX) vel_[k].x = g.velocity.x;
+    if (g.fix & kFixY) vel_[k].y = g.velocity.y;
+    if (g.fix & kFixSpin) omega_[k] = options_.rotation ? g.spin : 0.0;
+    const int32_t id = id_of_[k];
+    radius_by_id_[id] = p.radius;
+    mass_by_id_[id] = mass_[k];
+    group_by_id_[id] = p.group;
+    material_by_id_[id] = p.material;
+    colour_by_id_[id] = p.colour;
+    pos_initial_[id] = p.position;
   }
   for (const Material& m : materials_.materials())
     if (m.restitution < 1.0) any_dashpot_ = true;
   num_active_ = static_cast<int>(n);
-  pos_initial_ = pos_;
   double r_min = radius_[0];
   for (double r : radius_) r_min = std::min(r_min, r);
   skin_ = options_.skin > 0.0 ? options_.skin : 0.4 * r_min;
   threads_ = options_.threads > 0 ? options_.threads : default_threads();
   thread_breaks_.resize(threads_);
-  row_buffers_.resize(threads_);
   wall_disp_at_build_.assign(walls_.size(), Vec2{});
   compute_domain();
-  for (std::size_t i = 0; i < n; ++i)
-    if (!domain_.contains(pos_[i]))
-      throw std::invalid_argument("particle " + std::to_string(i) + " at " + fmt_vec(pos_[i]) +
-                                  " lies outside the domain");
+  for (std::size_t k = 0; k < n; ++k)
+    if (!domain_.contains(pos_[k]))
+      throw std::invalid_argument("particle " + std::to_string(id_of_[k]) + " at " +
+                                  fmt_vec(pos_[k]) + " lies outside the domain");
 }
 
 World::~World() = default;
@@ -236,19 +279,29 @@ void World::set_time_step(double dt) {
 
 void World::rebuild() {
   const int n = num_particles();
-  // Cell grid over the domain; cells at least one cut-off wide.
+  // Cell grid over the bounding box of the active particles; cells at least one cut-off wide.
   double r_max = 0.0;
-  for (int i = 0; i < n; ++i)
-    if (active_[i]) r_max = std::max(r_max, radius_[i]);
-  const double width = domain_.hi.x - domain_.lo.x, height = domain_.hi.y - domain_.lo.y;
+  Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  Vec2 hi{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
+  for (int i = 0; i < n; ++i) {
+    if (!active_[i]) continue;
+    r_max = std::max(r_max, radius_[i]);
+    lo.x = std::min(lo.x, pos_[i].x);
+    lo.y = std::min(lo.y, pos_[i].y);
+    hi.x = std::max(hi.x, pos_[i].x);
+    hi.y = std::max(hi.y, pos_[i].y);
+  }
+  if (num_active_ == 0) lo = hi = Vec2{};
+  const double width = hi.x - lo.x, height = hi.y - lo.y;
   cell_ = 2.0 * r_max + skin_;
-  // Keep the grid to a few cells per particle even in a very large domain.
+  // Keep the grid to a few cells per particle even when particles are far apart.
   const double max_cells = 4.0 * n + 64.0;
   if ((width / cell_) * (height / cell_) > max_cells)
     cell_ = std::sqrt(width * height / max_cells);
   ncx_ = std::max(1, static_cast<int>(width / cell_));
   ncy_ = std::max(1, static_cast<int>(height / cell_));
-  const double cwx = width / ncx_, cwy = height / ncy_;  // >= cell_
+  // Cell widths >= cell_ (a zero extent gives one cell).
+  const double cwx = width > 0.0 ? width / ncx_ : 1.0, cwy = height > 0.0 ? height / ncy_ : 1.0;
   const int ncell = ncx_ * ncy_;
   cell_start_.assign(ncell + 1, 0);
   particle_cell_.resize(n);
@@ -257,8 +310,8 @@ void World::rebuild() {
       particle_cell_[i] = -1;
       continue;
     }
-    int cx = static_cast<int>((pos_[i].x - domain_.lo.x) / cwx);
-    int cy = static_cast<int>((pos_[i].y - domain_.lo.y) / cwy);
+    int cx = static_cast<int>((pos_[i].x - lo.x) / cwx);
+    int cy = static_cast<int>((pos_[i].y - lo.y) / cwy);
     cx = std::clamp(cx, 0, ncx_ - 1);
     cy = std::clamp(cy, 0, ncy_ - 1);
     particle_cell_[i] = cy * ncx_ + cx;
@@ -296,13 +349,16 @@ void World::rebuild() {
   }
 
   const int nw = static_cast<int>(walls_.size());
-  std::vector<int32_t> block_lo(threads_ + 1);
-  for (int t = 0; t <= threads_; ++t)
-    block_lo[t] = static_cast<int32_t>(static_cast<int64_t>(n) * t / threads_);
+  // Rows are built in fixed blocks of kRebuildBlock particles (independent of the thread
+  // count), scheduled dynamically for load balance, then concatenated in block order.
+  constexpr int kRebuildBlock = 512;
+  const int nblocks = (n + kRebuildBlock - 1) / kRebuildBlock;
+  std::vector<int32_t> block_lo(nblocks + 1);
+  for (int t = 0; t <= nblocks; ++t) block_lo[t] = std::min(n, t * kRebuildBlock);
+  if (static_cast<int>(row_buffers_.size()) < nblocks) row_buffers_.resize(nblocks);
 
-  // Blocks of rows are fixed by threads_ alone; each block is one loop iteration.
-#pragma omp parallel for schedule(static, 1) num_threads(threads_)
-  for (int t = 0; t < threads_; ++t) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+  for (int t = 0; t < nblocks; ++t) {
     RowBuffer& rb = row_buffers_[t];
     const int lo = block_lo[t], hi = block_lo[t + 1];
     rb.count.assign(hi - lo, 0);
@@ -365,7 +421,7 @@ void World::rebuild() {
   // Concatenate the blocks in order (the result does not depend on the thread count).
   row_start_.assign(n + 1, 0);
   wrow_start_.assign(n + 1, 0);
-  for (int t = 0; t < threads_; ++t) {
+  for (int t = 0; t < nblocks; ++t) {
     const RowBuffer& rb = row_buffers_[t];
     for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
       row_start_[i + 1] = row_start_[i] + rb.count[i - block_lo[t]];
@@ -386,8 +442,8 @@ void World::rebuild() {
   wc_shear_.assign(nwc, 0.0);
   wc_force_.assign(nwc, Vec2{});
 
-#pragma omp parallel for schedule(static, 1) num_threads(threads_)
-  for (int t = 0; t < threads_; ++t) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+  for (int t = 0; t < nblocks; ++t) {
     const RowBuffer& rb = row_buffers_[t];
     std::size_t k = 0, kw = 0;
     for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
@@ -482,13 +538,21 @@ int64_t World::create_bonds(const BondRule& rule) {
   for (const Bond& b : bonds_) bonds_intact_ += b.intact ? 1 : 0;
   skin_ = saved_skin;
   need_rebuild_ = true;
+  ++version_;
   return made;
 }
 
 int World::remove_particles(const std::vector<int>& ids) {
+  std::vector<int> indices;
+  for (int id : ids)
+    if (id >= 0 && id < num_particles()) indices.push_back(index_of_[id]);
+  return remove_internal(indices);
+}
+
+int World::remove_internal(const std::vector<int>& indices) {
   int removed = 0;
-  for (int i : ids) {
-    if (i < 0 || i >= num_particles() || !active_[i]) continue;
+  for (int i : indices) {
+    if (!active_[i]) continue;
     active_[i] = 0;
     vel_[i] = Vec2{};
     omega_[i] = 0.0;
@@ -502,7 +566,31 @@ int World::remove_particles(const std::vector<int>& ids) {
     }
   num_active_ -= removed;
   need_rebuild_ = true;
+  ++version_;
   return removed;
+}
+
+const World::IdView& World::view() const {
+  if (view_.version == version_) return view_;
+  const std::size_t n = radius_.size();
+  view_.pos.resize(n);
+  view_.vel.resize(n);
+  view_.omega.resize(n);
+  view_.contact_force.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int32_t id = id_of_[k];
+    view_.pos[id] = pos_[k];
+    view_.vel[id] = vel_[k];
+    view_.omega[id] = omega_[k];
+    view_.contact_force[id] = contact_force_[k];
+  }
+  view_.bonds = bonds_;
+  for (Bond& b : view_.bonds) {
+    b.i = id_of_[b.i];
+    b.j = id_of_[b.j];
+  }
+  view_.version = version_;
+  return view_;
 }
 
 // ----------------------------------------------------------------------------------------
@@ -605,6 +693,10 @@ void World::finish_step() {
   if (nb > 0) {
     const std::size_t first = breaks_.size();
     for (auto& tb : thread_breaks_) {
+      for (BondBreak& b : tb) {  // report particle ids
+        b.i = id_of_[b.i];
+        b.j = id_of_[b.j];
+      }
       breaks_.insert(breaks_.end(), tb.begin(), tb.end());
       tb.clear();
     }
@@ -613,6 +705,7 @@ void World::finish_step() {
     bonds_intact_ -= static_cast<int64_t>(nb);
   }
   ++step_;
+  ++version_;
 }
 
 // ----------------------------------------------------------------------------------------
@@ -720,8 +813,8 @@ std::vector<ContactView> World::contacts() const {
       const int b = pair_bond_[p];
       const bool bonded = b >= 0 && bonds_[b].intact;
       if (un <= 0.0 && !bonded) continue;
-      out.push_back(ContactView{i, j, dx * (1.0 / d), Vec2{pair_force_[p].fx, pair_force_[p].fy},
-                                un, bonded});
+      out.push_back(ContactView{id_of_[i], id_of_[j], dx * (1.0 / d),
+                                Vec2{pair_force_[p].fx, pair_force_[p].fy}, un, bonded});
     }
   return out;
 }

@@ -170,20 +170,25 @@ class World {
   int threads() const { return threads_; }
   int64_t rebuild_count() const { return rebuilds_; }
 
-  // --- state ----------------------------------------------------------------------------
+  // --- state ---------------------------------------------------------------------------
+  // Particles are identified by their id = position in WorldSetup::particles. Internally the
+  // world stores them in a spatially sorted order (for cache locality); every accessor below
+  // speaks in ids and returns arrays indexed by id (dynamic ones are refreshed on demand).
   int num_particles() const { return static_cast<int>(radius_.size()); }
   int num_active() const { return num_active_; }
-  const std::vector<Vec2>& positions() const { return pos_; }
-  const std::vector<Vec2>& velocities() const { return vel_; }
-  const std::vector<double>& spins() const { return omega_; }
-  const std::vector<double>& radii() const { return radius_; }
-  const std::vector<double>& masses() const { return mass_; }
-  const std::vector<int>& particle_groups() const { return group_; }
-  const std::vector<int>& particle_materials() const { return material_; }
-  const std::vector<int>& colours() const { return colour_; }
-  bool active(int i) const { return active_[i] != 0; }
+  const std::vector<Vec2>& positions() const { return view().pos; }
+  const std::vector<Vec2>& velocities() const { return view().vel; }
+  const std::vector<double>& spins() const { return view().omega; }
+  /// Contact force [N] on each particle from the last step (without gravity or damping).
+  const std::vector<Vec2>& contact_forces() const { return view().contact_force; }
+  const std::vector<double>& radii() const { return radius_by_id_; }
+  const std::vector<double>& masses() const { return mass_by_id_; }
+  const std::vector<int>& particle_groups() const { return group_by_id_; }
+  const std::vector<int>& particle_materials() const { return material_by_id_; }
+  const std::vector<int>& colours() const { return colour_by_id_; }
+  bool active(int id) const { return active_[index_of_[id]] != 0; }
   const std::vector<Vec2>& initial_positions() const { return pos_initial_; }
-  /// Removes (deactivates) particles; their bonds are dropped. Returns how many.
+  /// Removes (deactivates) particles by id; their bonds are dropped. Returns how many.
   int remove_particles(const std::vector<int>& ids);
 
   std::vector<Group>& groups() { return groups_; }
@@ -195,7 +200,8 @@ class World {
   const WorldOptions& options() const { return options_; }
   const Box& domain() const { return domain_; }
 
-  const std::vector<Bond>& bonds() const { return bonds_; }
+  /// All bonds ever created (intact or not), with particle ids; BondBreak::bond indexes this.
+  const std::vector<Bond>& bonds() const { return view().bonds; }
   int64_t bonds_intact() const { return bonds_intact_; }
   const std::vector<BondBreak>& bond_breaks() const { return breaks_; }
 
@@ -207,8 +213,6 @@ class World {
   Vec2 group_contact_force(int group) const;
   /// Contacts with overlap > 0 and intact bonds, in pair-list order.
   std::vector<ContactView> contacts() const;
-  /// Contact force [N] on each particle from the last step (without gravity or damping).
-  const std::vector<Vec2>& contact_forces() const { return contact_force_; }
 
   // --- checkpoint -----------------------------------------------------------------------
   /// Writes the complete dynamic state (binary). A world built from the same setup and bonds
@@ -227,6 +231,14 @@ class World {
   void dispatch_integrate();
   void finish_step();
   void compute_domain();
+  struct IdView {
+    int64_t version = -1;
+    std::vector<Vec2> pos, vel, contact_force;
+    std::vector<double> omega;
+    std::vector<Bond> bonds;
+  };
+  const IdView& view() const;
+  int remove_internal(const std::vector<int>& indices);
 
   WorldOptions options_;
   MaterialTable materials_;
@@ -240,8 +252,14 @@ class World {
   WorldStatus status_;
   ContactLaw law_ = ContactLaw::kHertzMindlin;
 
-  // Particles (structure of arrays, index = id).
-  std::vector<Vec2> pos_, vel_, pos_initial_, pos_at_build_;
+  // Particles (structure of arrays in internal order; id_of_[k] is the id of internal k).
+  std::vector<int32_t> id_of_, index_of_;
+  std::vector<double> radius_by_id_, mass_by_id_;
+  std::vector<int> group_by_id_, material_by_id_, colour_by_id_;
+  std::vector<Vec2> pos_initial_;  // by id
+  mutable IdView view_;
+  int64_t version_ = 0;  // incremented whenever the dynamic state changes
+  std::vector<Vec2> pos_, vel_, pos_at_build_;
   std::vector<double> omega_, radius_, mass_, inv_mass_, inv_inertia_;
   std::vector<int> material_, group_, colour_;
   std::vector<uint8_t> fix_, active_;

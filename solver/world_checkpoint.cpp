@@ -173,6 +173,7 @@ void World::load_state(std::istream& in) {
   wc_wall_ = ww;
   wc_shear_ = ws;
   status_ = WorldStatus{};
+  ++version_;
   set_time_step(dt_);
   rebuild();
 }

@@ -1,1 +1,16 @@
+# Catch2 v2 test suite. Every tests/test_*.cpp is compiled into one executable.
+# Test cases tagged [slow] (end-to-end checks, large scenes) form their own CTest entry with the
+# label "slow", so a developer can skip them locally with `ctest -LE slow`; CI runs them.
+find_package(Catch2 2 REQUIRED)
+file(GLOB DEMCAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(demcal_tests test_main.cpp ${DEMCAL_TEST_SOURCES})
+target_link_libraries(demcal_tests PRIVATE demcal_experiments Catch2::Catch2)
+target_include_directories(demcal_tests PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(demcal_tests PRIVATE
+  DEMCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  DEMCAL_BINARY="$<TARGET_FILE:demcal>")
 
+add_test(NAME unit COMMAND demcal_tests "~[slow]" --order decl)
+add_test(NAME slow COMMAND demcal_tests "[slow]" --order decl)
+set_tests_properties(slow PROPERTIES LABELS slow)
+set_tests_properties(unit slow PROPERTIES ENVIRONMENT "DEMCAL_SHARED_DIR=${DEMCAL_SHARED_DIR}")

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Speed comparison of demcal with LAMMPS on the standard 2D workload of ../shared/bench/lammps.
+#
+#   reports/bench/lammps_comparison.sh [REPEATS]      (default 3; run from anywhere)
+#
+# For each variant (settle, compress) and each thread count (1, 2) it runs LAMMPS
+# (../shared/bench/lammps/run.sh, MPI ranks) and demcal (data/bench/<variant>.toml, OpenMP
+# threads) one after the other, REPEATS times, and prints particle-steps per second (psps) of
+# the time-stepping loop of each (LAMMPS: its "Loop time"; demcal: summary.json's
+# particle_steps_per_second, stepping only) with medians and the ratio demcal / LAMMPS.
+# The bonded variant (data/bench/bonded.toml, every contact of the dense pile bonded) is
+# compared with demcal's own unbonded compress speed. Results also go to
+# reports/bench/runs/<date>/bench.csv. Needs: build/apps/demcal, and
+#   apt-get install -y lammps openmpi-bin
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+shared=${DEMCAL_SHARED_DIR:-$root/../shared}
+lammps_dir=$shared/bench/lammps
+demcal=${DEMCAL:-$root/build/apps/demcal}
+repeats=${1:-3}
+command -v lmp >/dev/null || { echo "lmp not found: apt-get install -y lammps openmpi-bin" >&2; exit 2; }
+[ -x "$demcal" ] || { echo "$demcal not found: build demcal first" >&2; exit 2; }
+[ -d "$lammps_dir" ] || { echo "$lammps_dir missing (the shared benchmark inputs)" >&2; exit 2; }
+out=$root/reports/bench/runs/$(date +%Y-%m-%d_%H%M%S)
+mkdir -p "$out"
+csv=$out/bench.csv
+echo "code,variant,threads,repeat,particle_steps_per_second" > "$csv"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+# Feature variants of the compress scene (written next to it so relative paths still work).
+for f in norotation nodashpot bare; do
+  v=$root/data/bench/compress_$f.toml
+  case $f in
+    norotation) sed 's/^skin = .*/&\nrotation = false/' "$root/data/bench/compress.toml" ;;
+    nodashpot) sed 's/^restitution = .*/restitution = 1.0/' "$root/data/bench/compress.toml" ;;
+    bare) sed -e 's/^skin = .*/&\nrotation = false/' -e 's/^restitution = .*/restitution = 1.0/' "$root/data/bench/compress.toml" ;;
+  esac > "$v"
+done
+trap 'rm -rf "$tmp" "$root"/data/bench/compress_{norotation,nodashpot,bare}.toml' EXIT
+
+run_demcal() {  # variant threads -> psps
+  "$demcal" run "$root/data/bench/$1.toml" --threads "$2" --quiet --out "$tmp/$1_$2" >/dev/null
+  /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_second'])" "$tmp/$1_$2/summary.json"
+}
+run_lammps() {  # variant ranks -> psps
+  "$lammps_dir/run.sh" "$1" "$2" | sed -n 's/.*psps=\([0-9.e+-]*\).*/\1/p'
+}
+
+for rep in $(seq 1 "$repeats"); do
+  for variant in settle compress; do
+    for th in 1 2; do
+      echo "lammps,$variant,$th,$rep,$(run_lammps $variant $th)" >> "$csv"
+      echo "demcal,$variant,$th,$rep,$(run_demcal $variant $th)" >> "$csv"
+    done
+  done
+  for th in 1 2; do echo "demcal,bonded,$th,$rep,$(run_demcal bonded $th)" >> "$csv"; done
+  # Model only what a scene needs: the same dense workload without rotation, without the
+  # contact dashpot, and without both, at 1 thread.
+  for f in norotation nodashpot bare; do echo "demcal,compress_$f,1,$rep,$(run_demcal compress_$f 1)" >> "$csv"; done
+  echo "repeat $rep of $repeats done" >&2
+done
+
+/usr/bin/python3 - "$csv" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def med(code, variant, th):
+    v = [float(r["particle_steps_per_second"]) for r in rows
+         if r["code"] == code and r["variant"] == variant and r["threads"] == str(th)]
+    return statistics.median(v), len(v)
+print("particle-steps per second, median of repeats (machine: %s)" % open("/proc/cpuinfo").read().split("model name")[1].split(":")[1].split("\n")[0].strip())
+print("| variant | threads | LAMMPS | demcal | demcal / LAMMPS |")
+print("|---|---|---|---|---|")
+for variant in ("settle", "compress"):
+    for th in (1, 2):
+        l, n = med("lammps", variant, th); d, _ = med("demcal", variant, th)
+        print(f"| {variant} | {th} | {l:.3g} | {d:.3g} | {d / l:.2f} |")
+print("| variant | threads | demcal compress | demcal bonded | bonded / unbonded |")
+print("|---|---|---|---|---|")
+for th in (1, 2):
+    u, _ = med("demcal", "compress", th); b, _ = med("demcal", "bonded", th)
+    print(f"| bonded | {th} | {u:.3g} | {b:.3g} | {b / u:.2f} |")
+print("| compress variant (1 thread) | demcal psps | / full model |")
+print("|---|---|---|")
+full, _ = med("demcal", "compress", 1)
+for f in ("norotation", "nodashpot", "bare"):
+    v, _ = med("demcal", "compress_" + f, 1)
+    print(f"| {f} | {v:.3g} | {v / full:.2f} |")
+print(f"({n} repeats; raw figures in {sys.argv[1]})")
+PY
