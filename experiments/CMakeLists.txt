@@ -1,3 +1,26 @@
-# Scene builders and test protocols (see README). Filled by the scene runner.
-add_library(demcal_experiments INTERFACE)
-target_link_libraries(demcal_experiments INTERFACE demcal_solver)
+# Scene builders and test protocols. scene/: the scene runner (TOML scene -> World -> outputs),
+# one concept per file pair; see docs/scene-format.md for the format it reads.
+add_library(demcal_experiments STATIC
+  scene/breaks_writer.cpp
+  scene/config_error.cpp
+  scene/output_files.cpp
+  scene/particle_file.cpp
+  scene/progress_reporter.cpp
+  scene/resolved_scene.cpp
+  scene/run_checkpoint.cpp
+  scene/run_options.cpp
+  scene/run_summary.cpp
+  scene/scene_config.cpp
+  scene/scene_description.cpp
+  scene/scene_runner.cpp
+  scene/scene_world.cpp
+  scene/snapshot_writer.cpp
+  scene/timeseries_writer.cpp
+  scene/toml_reader.cpp
+)
+target_include_directories(demcal_experiments
+  PUBLIC ${CMAKE_SOURCE_DIR}
+  PRIVATE ${CMAKE_BINARY_DIR}/generated ${FCCP_INCLUDE_DIR})
+target_link_libraries(demcal_experiments
+  PUBLIC demcal_solver nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus)

@@ -52,7 +52,7 @@ inline const char* to_string(BreakMode m) { return m == BreakMode::kTension ? "t
 
 /// One recorded bond failure.
 struct BondBreak {
-  int64_t step = 0;
+  int64_t step = 0;  ///< World::step_count() before the step in which the bond broke
   int32_t bond = 0;
   int32_t i = 0, j = 0;
   Vec2 position;  ///< contact point (midpoint between the centres) [m]

@@ -93,7 +93,11 @@ World::World(WorldSetup setup)
                                   m.name + "' differs from '" + materials_[0].name + "')");
   }
   law_ = materials_[0].contact;
-  if (groups_.empty()) groups_.push_back(Group{"default"});
+  if (groups_.empty()) {
+    Group all;
+    all.name = "default";
+    groups_.push_back(all);
+  }
   for (const LineWall& w : walls_) {
     if (w.material < 0 || w.material >= materials_.size())
       throw std::invalid_argument("wall '" + w.name + "' has no valid material");
@@ -716,7 +720,7 @@ double World::kinetic_energy() const {
   return deterministic_sum(pos_.size(), [&](std::size_t i) {
     if (!active_[i]) return 0.0;
     return 0.5 * mass_[i] * dot(vel_[i], vel_[i]) + 0.5 * omega_[i] * omega_[i] / inv_inertia_[i];
-  });
+  }, threads_);
 }
 
 ContactStats World::contact_stats() const {

@@ -153,7 +153,7 @@ class World {
   int64_t create_bonds(const BondRule& rule);
   /// Changes a material's friction (e.g. 0 while settling, then the working value).
   void set_friction(int material, double friction);
-  /// PFC-style estimate [s]: min over free particles of sqrt(m / sum k_n) at the current
+  /// PFC-style estimate [s] (rebuilds the neighbour list if needed): min over free particles of sqrt(m / sum k_n) at the current
   /// contacts (tangent stiffness; bonds add K_n), and of the rotational analogue; a particle
   /// without contact uses the Rayleigh step (Hertz) or sqrt(m / k_n) (linear).
   double critical_time_step();

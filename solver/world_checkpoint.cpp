@@ -17,7 +17,7 @@ namespace demcal {
 namespace {
 
 constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'A', 'L', 'C', 'K'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
 
 template <class T>
 void put(std::ostream& o, const T& v) {
@@ -46,6 +46,65 @@ std::vector<T> get_vec(std::istream& in, uint64_t expected = UINT64_MAX) {
   std::vector<T> v(n);
   if (n) in.read(reinterpret_cast<char*>(v.data()), sizeof(T) * n);
   if (!in) throw std::runtime_error("checkpoint is truncated");
+  return v;
+}
+
+// Bonds and breaks are written field by field (no struct padding in the file, so that equal
+// states give byte-identical checkpoints).
+void put_bonds(std::ostream& o, const std::vector<Bond>& bonds) {
+  put<uint64_t>(o, bonds.size());
+  for (const Bond& b : bonds) {
+    put(o, b.i);
+    put(o, b.j);
+    put(o, b.length);
+    put(o, b.normal_stiffness);
+    put(o, b.shear_stiffness);
+    put(o, b.max_tension);
+    put(o, b.max_shear);
+    put<uint8_t>(o, b.coulomb ? 1 : 0);
+    put<uint8_t>(o, b.intact ? 1 : 0);
+  }
+}
+std::vector<Bond> get_bonds(std::istream& in) {
+  const uint64_t n = get<uint64_t>(in);
+  if (n > (uint64_t{1} << 32)) throw std::runtime_error("checkpoint is corrupt");
+  std::vector<Bond> v(n);
+  for (Bond& b : v) {
+    b.i = get<int32_t>(in);
+    b.j = get<int32_t>(in);
+    b.length = get<double>(in);
+    b.normal_stiffness = get<double>(in);
+    b.shear_stiffness = get<double>(in);
+    b.max_tension = get<double>(in);
+    b.max_shear = get<double>(in);
+    b.coulomb = get<uint8_t>(in) != 0;
+    b.intact = get<uint8_t>(in) != 0;
+  }
+  return v;
+}
+void put_breaks(std::ostream& o, const std::vector<BondBreak>& breaks) {
+  put<uint64_t>(o, breaks.size());
+  for (const BondBreak& b : breaks) {
+    put(o, b.step);
+    put(o, b.bond);
+    put(o, b.i);
+    put(o, b.j);
+    put(o, b.position);
+    put<uint8_t>(o, static_cast<uint8_t>(b.mode));
+  }
+}
+std::vector<BondBreak> get_breaks(std::istream& in) {
+  const uint64_t n = get<uint64_t>(in);
+  if (n > (uint64_t{1} << 32)) throw std::runtime_error("checkpoint is corrupt");
+  std::vector<BondBreak> v(n);
+  for (BondBreak& b : v) {
+    b.step = get<int64_t>(in);
+    b.bond = get<int32_t>(in);
+    b.i = get<int32_t>(in);
+    b.j = get<int32_t>(in);
+    b.position = get<Vec2>(in);
+    b.mode = get<uint8_t>(in) == 0 ? BreakMode::kTension : BreakMode::kShear;
+  }
   return v;
 }
 
@@ -78,8 +137,9 @@ void World::save_state(std::ostream& out) const {
   std::vector<double> friction;
   for (const Material& m : materials_.materials()) friction.push_back(m.friction);
   put_vec(out, friction);
-  put_vec(out, bonds_);
-  put_vec(out, breaks_);
+  put_bonds(out, bonds_);
+  put_breaks(out, breaks_);
+  put_vec(out, contact_force_);
   // Contact history.
   std::vector<int32_t> hi, hj;
   std::vector<double> hs;
@@ -143,8 +203,9 @@ void World::load_state(std::istream& in) {
   const auto friction = get_vec<double>(in, materials_.size());
   for (int m = 0; m < materials_.size(); ++m)
     if (materials_[m].friction != friction[m]) materials_.set_friction(m, friction[m]);
-  bonds_ = get_vec<Bond>(in);
-  breaks_ = get_vec<BondBreak>(in);
+  bonds_ = get_bonds(in);
+  breaks_ = get_breaks(in);
+  contact_force_ = get_vec<Vec2>(in, n);
   bonds_intact_ = 0;
   for (const Bond& b : bonds_) bonds_intact_ += b.intact ? 1 : 0;
   num_active_ = 0;

@@ -4,7 +4,7 @@
 find_package(Catch2 2 REQUIRED)
 file(GLOB DEMCAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(demcal_tests test_main.cpp ${DEMCAL_TEST_SOURCES})
-target_link_libraries(demcal_tests PRIVATE demcal_experiments Catch2::Catch2)
+target_link_libraries(demcal_tests PRIVATE demcal_calibration demcal_experiments Catch2::Catch2)
 target_include_directories(demcal_tests PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(demcal_tests PRIVATE
   DEMCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
