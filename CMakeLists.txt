@@ -9,7 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Same binary, same results: no fused multiply-add contraction decided by the optimiser, no
 # fast-math. (Results are bitwise reproducible for any thread count on one build.)
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+# -Wno-missing-field-initializers: aggregates such as Group{"name"} rely on default member
+# initializers for the fields they omit, which is well defined.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(DEMCAL_BUILD_TESTS "Build the Catch2 test suite" ON)

@@ -37,7 +37,7 @@ struct BondParameters {
 /// State and constants of one bond. The shear force of an intact bond is the contact's stored
 /// tangential force (World keeps bonded pairs in the pair list while they are intact).
 struct Bond {
-  int32_t i = 0, j = 0;         ///< particle indices, i < j
+  int32_t i = 0, j = 0;         ///< particle ids (World::bonds(); internal indices inside World)
   double length = 0.0;          ///< L [m]
   double normal_stiffness = 0.0;  ///< K_n [N/m]
   double shear_stiffness = 0.0;   ///< K_s [N/m]
@@ -53,8 +53,8 @@ inline const char* to_string(BreakMode m) { return m == BreakMode::kTension ? "t
 /// One recorded bond failure.
 struct BondBreak {
   int64_t step = 0;  ///< World::step_count() before the step in which the bond broke
-  int32_t bond = 0;
-  int32_t i = 0, j = 0;
+  int32_t bond = 0;     ///< index into World::bonds(); breaks of one step are in bond order
+  int32_t i = 0, j = 0;  ///< particle ids
   Vec2 position;  ///< contact point (midpoint between the centres) [m]
   BreakMode mode = BreakMode::kTension;
 };

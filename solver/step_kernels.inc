@@ -93,7 +93,8 @@ void World::compute_pair_forces() {
           b = pbond[p];
           if (b >= 0 && !bonds[b].intact) b = -1;
         }
-        if (b < 0 && d2 >= sr * sr) {
+        // d2 == 0 (coincident centres, rejected at set-up) would have no normal: no force.
+        if ((b < 0 && d2 >= sr * sr) || d2 == 0.0) {
           pshear[p] = 0.0;
           pforce[p] = PairForce{0.0, 0.0, 0.0};
           continue;

@@ -223,6 +223,14 @@ World::World(WorldSetup setup)
     if (!domain_.contains(pos_[k]))
       throw std::invalid_argument("particle " + std::to_string(id_of_[k]) + " at " +
                                   fmt_vec(pos_[k]) + " lies outside the domain");
+  // Two particles with the same centre have no contact normal: reject them here.
+  rebuild();
+  for (int i = 0; i < num_particles(); ++i)
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p)
+      if (pos_[pair_j_[p]] == pos_[i])
+        throw std::invalid_argument("particles " + std::to_string(id_of_[i]) + " and " +
+                                    std::to_string(id_of_[pair_j_[p]]) +
+                                    " have the same centre " + fmt_vec(pos_[i]));
 }
 
 World::~World() = default;

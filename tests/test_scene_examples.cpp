@@ -19,8 +19,8 @@ const std::filesystem::path kScenes = std::filesystem::path(DEMCAL_SOURCE_DIR) /
 TEST_CASE("li2022_settle.toml reads the published model and builds its box", "[scene]") {
   demcal::testing::li2022_dir();  // fails clearly when ../shared is missing
   const auto d = load_scene(kScenes / "li2022_settle.toml");
-  // 18,606 rock particles, a bottom row of 751 (r = 40 m) and two side rows of 93 (r = 80 m).
-  REQUIRE(d.setup.particles.size() == 18606 + 751 + 2 * 93);
+  // 18,606 rock particles, a bottom row of 751 (r = 40 m) and two side rows of 94 (r = 80 m, from y = 1120 m).
+  REQUIRE(d.setup.particles.size() == 18606 + 751 + 2 * 94);
   CHECK(d.setup.particles[0].position.x == 2.773743886126e+04);  // offset kept
   CHECK(d.setup.particles[0].radius == 80.0);
   CHECK(d.setup.particles[18606].position.y == 1000.0);
@@ -47,7 +47,7 @@ TEST_CASE("li2022_settle.toml runs the default demo", "[scene][slow]") {
   const auto s = run_scene(load_scene(kScenes / "li2022_settle.toml"), o);
   REQUIRE(s.ok());
   CHECK(s.steps == 500);
-  CHECK(s.active_particles == 19543);
+  CHECK(s.active_particles == 19545);
   CHECK(s.max_overlap_m < 40.0);  // a settled pack: overlaps of tens of metres, no blow-up
   CHECK(std::filesystem::exists(dir / "particles_0000000500.vtk"));
 }
