@@ -218,10 +218,14 @@ void World::gather_and_integrate() {
   const PairForce* pforce = pair_force_.data();
   int bad = std::numeric_limits<int>::max();
   int lost = std::numeric_limits<int>::max();
-  double max_disp2 = 0.0;
+  // Bounding box of the displacements since the last rebuild (exact min/max reductions).
+  constexpr double kBig = std::numeric_limits<double>::max();
+  double dlo_x = kBig, dlo_y = kBig, dhi_x = -kBig, dhi_y = -kBig;
+  bool any_moved = false;
 
 #pragma omp parallel for schedule(dynamic, 512) num_threads(threads_) \
-    reduction(min : bad, lost) reduction(max : max_disp2)
+    reduction(min : bad, lost, dlo_x, dlo_y) reduction(max : dhi_x, dhi_y) \
+    reduction(|| : any_moved)
   for (int i = 0; i < n; ++i) {
     if (!active_[i]) continue;
     Vec2 f = force_own_[i];
@@ -288,7 +292,11 @@ void World::gather_and_integrate() {
     if (!(dot(step, step) <= frac2 * r * r) || !std::isfinite(omega_[i])) bad = std::min(bad, i);
     else if (!dom.contains(x)) lost = std::min(lost, i);
     const Vec2 moved = x - pos_at_build_[i];
-    max_disp2 = std::max(max_disp2, dot(moved, moved));
+    dlo_x = std::min(dlo_x, moved.x);
+    dlo_y = std::min(dlo_y, moved.y);
+    dhi_x = std::max(dhi_x, moved.x);
+    dhi_y = std::max(dhi_y, moved.y);
+    any_moved = true;
   }
 
   if (bad != std::numeric_limits<int>::max()) {
@@ -320,13 +328,22 @@ void World::gather_and_integrate() {
       if (active_[i] && !dom.contains(pos_[i])) out.push_back(i);
     remove_internal(out);
   }
-  // Rebuild when a pair may have closed the skin: two particles, or a particle and a wall.
-  const double max_disp = std::sqrt(max_disp2);
-  double wall_disp = 0.0;
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    wall_disp = std::max(wall_disp, norm(walls_[w].displacement + walls_[w].velocity * dt -
-                                         wall_disp_at_build_[w]));
-  if (2.0 * max_disp >= skin_ || max_disp + wall_disp >= skin_) need_rebuild_ = true;
+  // Rebuild when a pair may have closed the skin. Only relative motion matters: for any two
+  // particles |d_j - d_i| <= the diagonal of the bounding box of all displacements d since the
+  // last rebuild, so a scene moving as a whole (free fall, a translating block) keeps its
+  // list. A particle and a wall: |d_i - d_w| <= the farthest corner of that box from d_w,
+  // against the larger wall skin.
+  if (any_moved) {
+    const double sx = dhi_x - dlo_x, sy = dhi_y - dlo_y;
+    if (sx * sx + sy * sy >= skin_ * skin_) need_rebuild_ = true;
+    const double ws2 = wall_skin_ * wall_skin_;
+    for (std::size_t w = 0; w < walls_.size() && !need_rebuild_; ++w) {
+      const Vec2 dw = walls_[w].displacement + walls_[w].velocity * dt - wall_disp_at_build_[w];
+      const double fx = std::max(std::abs(dlo_x - dw.x), std::abs(dhi_x - dw.x));
+      const double fy = std::max(std::abs(dlo_y - dw.y), std::abs(dhi_y - dw.y));
+      if (fx * fx + fy * fy >= ws2) need_rebuild_ = true;
+    }
+  }
 
   if ((step_ + 1) % options_.check_every == 0) {
     const double ke = kinetic_energy();

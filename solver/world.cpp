@@ -215,6 +215,7 @@ World::World(WorldSetup setup)
   double r_min = radius_[0];
   for (double r : radius_) r_min = std::min(r_min, r);
   skin_ = options_.skin > 0.0 ? options_.skin : 0.4 * r_min;
+  wall_skin_ = kWallSkinFactor * skin_;
   threads_ = options_.threads > 0 ? options_.threads : default_threads();
   thread_breaks_.resize(threads_);
   wall_disp_at_build_.assign(walls_.size(), Vec2{});
@@ -332,16 +333,27 @@ void World::rebuild() {
   for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(cell_start_[ncell]);
   {
-    std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    std::vector<int32_t>& fill = fill_scratch_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (int i = 0; i < n; ++i)
       if (particle_cell_[i] >= 0) cell_items_[fill[particle_cell_[i]]++] = i;
   }
 
   // Old lists, for the history transfer.
-  std::vector<int32_t> old_row = std::move(row_start_), old_j = std::move(pair_j_);
-  std::vector<double> old_shear = std::move(pair_shear_);
-  std::vector<int32_t> old_wrow = std::move(wrow_start_), old_wall = std::move(wc_wall_);
-  std::vector<double> old_wshear = std::move(wc_shear_);
+  // The current lists become the old ones (swapped, so that both keep their capacity and a
+  // rebuild allocates nothing in the steady state).
+  std::swap(row_start_, old_row_);
+  std::swap(pair_j_, old_j_);
+  std::swap(pair_shear_, old_shear_);
+  std::swap(wrow_start_, old_wrow_);
+  std::swap(wc_wall_, old_wall_);
+  std::swap(wc_shear_, old_wshear_);
+  const std::vector<int32_t>& old_row = old_row_;
+  const std::vector<int32_t>& old_j = old_j_;
+  const std::vector<double>& old_shear = old_shear_;
+  const std::vector<int32_t>& old_wrow = old_wrow_;
+  const std::vector<int32_t>& old_wall = old_wall_;
+  const std::vector<double>& old_wshear = old_wshear_;
   const bool have_old = old_row.size() == static_cast<std::size_t>(n) + 1;
   const bool have_old_w = old_wrow.size() == static_cast<std::size_t>(n) + 1;
 
@@ -421,7 +433,7 @@ void World::rebuild() {
       for (int w = 0; w < nw; ++w) {
         const Vec2 q = closest_point_on_segment(walls_[w].p1, walls_[w].p2, xi);
         const Vec2 d = xi - q;
-        const double cut = ri + skin_;
+        const double cut = ri + wall_skin_;
         if (dot(d, d) < cut * cut) {
           rb.wall.push_back(w);
           ++rb.wcount[i - lo];
@@ -499,7 +511,8 @@ void World::rebuild() {
   for (int i = 0; i < n; ++i) trow_start_[i + 1] += trow_start_[i];
   tpair_.resize(np);
   {
-    std::vector<int32_t> fill(trow_start_.begin(), trow_start_.end() - 1);
+    std::vector<int32_t>& fill = fill_scratch_;
+    fill.assign(trow_start_.begin(), trow_start_.end() - 1);
     for (int i = 0; i < n; ++i)
       for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) tpair_[fill[pair_j_[p]]++] = p;
   }
@@ -525,7 +538,7 @@ int64_t World::create_bonds(const BondRule& rule) {
   }
   const double saved_skin = skin_;
   skin_ = std::max(skin_, rule.gap_tolerance * 1.0001);
-  rebuild();
+  rebuild();  // (the wall skin is unchanged: walls are not bonded)
   std::vector<char> bonded_pair;  // existing bonds are kept
   int64_t made = 0;
   const int n = num_particles();

@@ -50,7 +50,7 @@ struct WorldOptions {
   MassModel mass_model = MassModel::kSphere;
   double thickness = 0.0;   ///< [m] out-of-plane thickness, required by the disc mass model
   Vec2 gravity;             ///< [m/s^2]
-  double skin = 0.0;        ///< neighbour skin [m]; 0 = 0.4 x smallest radius
+  double skin = 0.0;        ///< neighbour skin [m]; 0 = 0.4 x smallest radius (walls: 4 x)
   bool auto_domain = true;  ///< domain = bounding box of particles and walls, grown by
   double domain_margin = 0.5;  ///<   this fraction of its size on every side [-]
   Box domain;               ///< [m] used when auto_domain is false
@@ -279,8 +279,16 @@ class World {
   std::vector<int32_t> wrow_start_, wc_wall_;
   std::vector<double> wc_shear_;
   std::vector<Vec2> wc_force_;
+  // Previous lists (history transfer) and scratch, kept to reuse their memory.
+  std::vector<int32_t> old_row_, old_j_, old_wrow_, old_wall_, fill_scratch_;
+  std::vector<double> old_shear_, old_wshear_;
   bool need_rebuild_ = true;
   double skin_ = 0.0;
+  // Particles within r + wall_skin_ of a line wall are its candidates. Few particles are near
+  // walls, so a wider skin there costs little and spares rebuilds (e.g. grains falling
+  // towards a fixed floor).
+  static constexpr double kWallSkinFactor = 4.0;
+  double wall_skin_ = 0.0;
   std::vector<Vec2> wall_disp_at_build_;
 
   // Bonds: list, per-particle CSR of (partner, bond) for intact bonds at the last rebuild.
