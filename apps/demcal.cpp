@@ -7,6 +7,7 @@
 
 #include "demcal_version.h"
 #include "exit_codes.h"
+#include "biaxial_command.h"
 #include "mohr_coulomb_command.h"
 #include "run_command.h"
 
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   CLI::App* check = demcal::cli::add_check_command(app, check_scene);
   demcal::cli::MohrCoulombArguments mohr_coulomb_args;
   CLI::App* mohr_coulomb = demcal::cli::add_mohr_coulomb_command(app, mohr_coulomb_args);
+  demcal::cli::BiaxialArguments biaxial_args;
+  CLI::App* biaxial = demcal::cli::add_biaxial_command(app, biaxial_args);
 
   try {
     app.parse(argc, argv);
@@ -35,5 +38,6 @@ int main(int argc, char** argv) {
   if (check->parsed()) return demcal::cli::execute_check_command(check_scene);
   if (mohr_coulomb->parsed())
     return demcal::cli::run_mohr_coulomb(mohr_coulomb_args, std::cout, std::cerr);
+  if (biaxial->parsed()) return demcal::cli::run_biaxial_command(biaxial_args, std::cout, std::cerr);
   return demcal::cli::kExitInvalidInput;
 }

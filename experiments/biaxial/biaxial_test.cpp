@@ -1,0 +1,483 @@
+#include "experiments/biaxial/biaxial_test.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/biaxial/box_walls.h"
+#include "experiments/biaxial/quasi_static.h"
+#include "solver/world.h"
+
+namespace demcal::biaxial {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int64_t kDtUpdateEvery = 1000;  // steps between dt re-evaluations with dt_safety
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), fmt, args...);
+  return buf;
+}
+
+// Wall-derived quantities of one step, and their running mean over a window.
+struct WallSample {
+  double axial_strain = 0.0, lateral_strain = 0.0, volumetric_strain = 0.0;
+  double sigma1 = 0.0, sigma3 = 0.0, width = 0.0, height = 0.0;
+};
+struct WallMean {
+  WallSample sum;
+  int count = 0;
+  void add(const WallSample& w) {
+    sum.axial_strain += w.axial_strain;
+    sum.lateral_strain += w.lateral_strain;
+    sum.volumetric_strain += w.volumetric_strain;
+    sum.sigma1 += w.sigma1;
+    sum.sigma3 += w.sigma3;
+    sum.width += w.width;
+    sum.height += w.height;
+    ++count;
+  }
+  WallSample mean() const {
+    const double f = count > 0 ? 1.0 / count : 0.0;
+    return WallSample{sum.axial_strain * f, sum.lateral_strain * f, sum.volumetric_strain * f,
+                      sum.sigma1 * f,       sum.sigma3 * f,         sum.width * f,
+                      sum.height * f};
+  }
+};
+
+// Counts the breaks recorded since `seen` by mode.
+void count_breaks(const World& world, std::size_t& seen, int64_t& tension, int64_t& shear) {
+  const auto& breaks = world.bond_breaks();
+  for (; seen < breaks.size(); ++seen)
+    (breaks[seen].mode == BreakMode::kTension ? tension : shear) += 1;
+}
+
+// E and nu at half the peak, from the rows (first crossing, linear interpolation).
+void secant_moduli(BiaxialResult& r) {
+  r.youngs_modulus = r.poisson_ratio = kNaN;
+  const double half = 0.5 * r.peak_deviator;
+  if (!(half > 0.0)) return;
+  for (std::size_t k = 1; k < r.rows.size(); ++k) {
+    const BiaxialRow& a = r.rows[k - 1];
+    const BiaxialRow& b = r.rows[k];
+    if (b.deviator < half) continue;
+    const double f = b.deviator > a.deviator ? (half - a.deviator) / (b.deviator - a.deviator) : 1.0;
+    const double fc = std::clamp(f, 0.0, 1.0);
+    const double ea = a.axial_strain + fc * (b.axial_strain - a.axial_strain);
+    const double el = a.lateral_strain + fc * (b.lateral_strain - a.lateral_strain);
+    if (ea > 0.0) {
+      r.youngs_modulus = half / ea;
+      r.poisson_ratio = -el / ea;
+    }
+    return;
+  }
+}
+
+void residual(BiaxialResult& r) {
+  r.residual_deviator = kNaN;
+  if (r.rows.empty()) return;
+  const double from = 0.9 * r.final_axial_strain;
+  double sum = 0.0;
+  int n = 0;
+  for (const BiaxialRow& row : r.rows)
+    if (row.axial_strain >= from) {
+      sum += row.deviator;
+      ++n;
+    }
+  if (n > 0) r.residual_deviator = sum / n;
+}
+
+}  // namespace
+
+const char* to_string(BiaxialSummary::Termination t) {
+  switch (t) {
+    case BiaxialSummary::kConverged: return "converged";
+    case BiaxialSummary::kUnstable: return "unstable";
+    case BiaxialSummary::kServoFailed: return "servo_failed";
+    case BiaxialSummary::kMaxSteps: return "max_steps";
+    case BiaxialSummary::kInvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+bool BiaxialOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(confining_pressure)) return fail("confining_pressure must be > 0 [Pa]");
+  if (!positive(strain_rate)) return fail("strain_rate must be > 0 [1/s]");
+  if (!(max_axial_strain > 0.0 && max_axial_strain < 1.0)) return fail("max_axial_strain must be in (0, 1)");
+  if (!(post_peak_stop_fraction >= 0.0 && post_peak_stop_fraction < 1.0))
+    return fail("post_peak_stop_fraction must be in [0, 1) (0 = off)");
+  if (output_every < 1) return fail("output_every must be >= 1 [steps]");
+  if (!(dt >= 0.0) || !std::isfinite(dt)) return fail("dt must be >= 0 [s] (0 = dt_safety)");
+  if (dt == 0.0 && !positive(dt_safety)) return fail("dt = 0 needs dt_safety > 0");
+  if (threads < 0) return fail("threads must be >= 0");
+  if (max_steps < 0) return fail("max_steps must be >= 0 (0 = no limit)");
+  if (max_confinement_steps < 1) return fail("max_confinement_steps must be >= 1");
+  if (!positive(confinement_tolerance)) return fail("confinement_tolerance must be > 0");
+  if (!positive(quasi_static_ratio)) return fail("quasi_static_ratio must be > 0");
+  if (check_every < 1) return fail("check_every must be >= 1 [steps]");
+  if (!positive(servo_tolerance)) return fail("servo_tolerance must be > 0");
+  if (!(servo_abort_deviation >= servo_tolerance) || !std::isfinite(servo_abort_deviation))
+    return fail("servo_abort_deviation must be >= servo_tolerance");
+  if (!(energy_growth_factor > 1.0)) return fail("energy_growth_factor must be > 1");
+  if (averaging_steps < 1) return fail("averaging_steps must be >= 1");
+  if (!(wall_friction >= 0.0) || !std::isfinite(wall_friction)) return fail("wall_friction must be >= 0");
+  std::string e;
+  if (!servo.IsValid(&e)) return fail(e);
+  return true;
+}
+
+std::string BiaxialSummary::BriefReport() const {
+  std::string s = format("termination: %s%s%s\n", to_string(termination), message.empty() ? "" : " (",
+                         message.empty() ? "" : (message + ")").c_str());
+  s += format("steps: %lld confinement + %lld loading, dt %.4g s (critical estimate %.4g s)\n",
+              static_cast<long long>(confinement_steps), static_cast<long long>(loading_steps), dt_s,
+              dt_critical_s);
+  s += format("bonds: %lld created, %lld broken in tension, %lld in shear; stress thickness %.6g m\n",
+              static_cast<long long>(bonds_created), static_cast<long long>(bonds_broken_tension),
+              static_cast<long long>(bonds_broken_shear), thickness_m);
+  s += format("time: %.3g s (set-up %.3g s, confinement %.3g s, loading %.3g s), %d particles on "
+              "%d thread%s, %.3g particle-steps/s\n",
+              total_time_s, setup_time_s, confinement_time_s, loading_time_s, particles, threads,
+              threads == 1 ? "" : "s", particle_steps_per_second);
+  return s;
+}
+
+double stress_thickness(const DemMaterial& material, const Specimen& specimen) {
+  if (material.thickness_rule == ThicknessRule::kGiven) return material.thickness;
+  return packing_thickness(specimen.radii(), specimen.packing);
+}
+
+BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& specimen,
+                               const BiaxialOptions& o) {
+  const auto t_start = Clock::now();
+  BiaxialResult r;
+  BiaxialSummary& sum = r.summary;
+  r.material = material.name;
+  r.confining_pressure = o.confining_pressure;
+  sum.particles = specimen.size();
+  auto finish = [&](BiaxialSummary::Termination t, const std::string& message) -> BiaxialResult {
+    sum.termination = t;
+    sum.message = message;
+    sum.total_time_s = seconds_since(t_start);
+    const double stepping = sum.confinement_time_s + sum.loading_time_s;
+    if (stepping > 0.0)
+      sum.particle_steps_per_second =
+          static_cast<double>(sum.particles) * static_cast<double>(sum.confinement_steps + sum.loading_steps) /
+          stepping;
+    return std::move(r);
+  };
+
+  std::string err;
+  if (!o.IsValid(&err)) return finish(BiaxialSummary::kInvalidInput, "options: " + err);
+  if (!material.IsValid(&err)) return finish(BiaxialSummary::kInvalidInput, err);
+  if (!specimen.ok() || specimen.particles.empty())
+    return finish(BiaxialSummary::kInvalidInput,
+                  "the specimen is not usable (" + std::string(to_string(specimen.status)) +
+                      (specimen.message.empty() ? "" : ": " + specimen.message) + ")");
+  if (!(specimen.box.width() > 0.0 && specimen.box.height() > 0.0))
+    return finish(BiaxialSummary::kInvalidInput, "the specimen has no box");
+
+  try {
+    const double t = stress_thickness(material, specimen);
+    r.thickness = sum.thickness_m = t;
+    r.packing = specimen.packing;
+    const double sigma3 = o.confining_pressure;
+
+    // 1. World.
+    WorldSetup setup;
+    setup.options.mass_model = material.mass_model;
+    setup.options.thickness = material.mass_model == MassModel::kDisc ? material.thickness : 0.0;
+    setup.options.threads = o.threads;
+    setup.options.energy_growth_factor = o.energy_growth_factor;
+    Material wall = material.contact_material(o.wall_friction);
+    wall.name = "wall";
+    setup.materials = {material.contact_material(0.0), wall};
+    double mean_radius = 0.0;
+    for (const SpecimenParticle& p : specimen.particles) {
+      ParticleInit q;
+      q.position = p.position;
+      q.velocity = p.velocity;
+      q.omega = p.omega;
+      q.radius = p.radius;
+      setup.particles.push_back(q);
+      mean_radius += p.radius;
+    }
+    mean_radius /= static_cast<double>(specimen.size());
+    const double extension = specimen.wall_extension > 0.0
+                                 ? specimen.wall_extension
+                                 : 0.25 * std::max(specimen.box.width(), specimen.box.height());
+    setup.walls = make_box_walls(specimen.box, extension, 1);
+    World world(std::move(setup));
+    sum.threads = world.threads();
+
+    BondRule rule;
+    rule.gap_tolerance = material.bond_gap_tolerance;
+    rule.parameters = material.bond;
+    auto bond_and_set_friction = [&] {
+      sum.bonds_created = world.create_bonds(rule);
+      world.set_friction(0, material.friction);
+    };
+    // 2. Bonds at the specimen's state (default).
+    if (!o.bond_after_confinement) bond_and_set_friction();
+    double dt = o.dt > 0.0 ? o.dt : o.dt_safety * world.critical_time_step();
+    world.set_time_step(dt);
+    sum.dt_s = dt;
+    sum.setup_time_s = seconds_since(t_start);
+    auto update_dt = [&](BoxServo& servo) {
+      if (o.dt > 0.0) return;
+      dt = o.dt_safety * world.critical_time_step();
+      world.set_time_step(dt);
+      servo.refresh();
+      sum.dt_s = dt;
+    };
+    auto unstable = [&](const char* phase) {
+      return finish(BiaxialSummary::kUnstable, std::string(phase) + ": " +
+                                                   to_string(world.status().state) + ": " +
+                                                   world.status().message);
+    };
+    auto total_steps = [&] { return sum.confinement_steps + sum.loading_steps; };
+
+    // 3. Confinement: every wall to sigma_3.
+    const auto t_conf = Clock::now();
+    {
+      BoxServo servo(o.servo);
+      const std::array<bool, 4> all{true, true, true, true};
+      const std::array<double, 4> target{sigma3, sigma3, sigma3, sigma3};
+      bool steady = false;
+      while (!steady) {
+        if (sum.confinement_steps >= o.max_confinement_steps) {
+          sum.confinement_time_s = seconds_since(t_conf);
+          const BoxStresses st = box_stresses(world, t);
+          return finish(BiaxialSummary::kServoFailed,
+                        format("the confinement did not settle at %.4g MPa in %lld steps (walls "
+                               "%.4g/%.4g/%.4g/%.4g MPa, unbalanced force ratio %.3g)",
+                               sigma3 * 1e-6, static_cast<long long>(o.max_confinement_steps),
+                               st.side[0] * 1e-6, st.side[1] * 1e-6, st.side[2] * 1e-6,
+                               st.side[3] * 1e-6, unbalanced_force_ratio(world)));
+        }
+        if (o.max_steps > 0 && total_steps() >= o.max_steps) {
+          sum.confinement_time_s = seconds_since(t_conf);
+          return finish(BiaxialSummary::kMaxSteps, "max_steps reached during the confinement");
+        }
+        if (!world.step()) {
+          sum.confinement_time_s = seconds_since(t_conf);
+          return unstable("confinement");
+        }
+        ++sum.confinement_steps;
+        servo.update(world, all, target, t, dt);
+        if (sum.confinement_steps % o.check_every == 0) {
+          const BoxStresses st = box_stresses(world, t);
+          bool within = true;
+          for (double v : st.side) within = within && std::abs(v / sigma3 - 1.0) <= o.confinement_tolerance;
+          steady = within && unbalanced_force_ratio(world) <= o.quasi_static_ratio;
+        }
+        if (sum.confinement_steps % kDtUpdateEvery == 0) update_dt(servo);
+      }
+      BoxServo::stop(world, all);
+    }
+    if (o.bond_after_confinement) bond_and_set_friction();
+    sum.confinement_time_s = seconds_since(t_conf);
+
+    // 4. Loading.
+    const auto t_load = Clock::now();
+    sum.dt_critical_s = world.critical_time_step();
+    const BoxGeometry b0 = box_of(world);
+    r.start_box = b0;
+    const double platen_speed = 0.5 * o.strain_rate * b0.height();
+    world.walls()[kBottom].velocity = Vec2{0.0, platen_speed};
+    world.walls()[kTop].velocity = Vec2{0.0, -platen_speed};
+    BoxServo servo(o.servo);
+    const std::array<bool, 4> lateral{true, true, false, false};
+    const std::array<double, 4> target{sigma3, sigma3, 0.0, 0.0};
+    // Broken bonds are counted from the bonding on (breaks during the confinement included).
+    std::size_t breaks_seen = 0;
+    int64_t broken_t = 0, broken_s = 0;
+    count_breaks(world, breaks_seen, broken_t, broken_s);
+    const double mean_diameter = 2.0 * mean_radius;
+    const double load_time0 = world.time();
+
+    // The wall quantities of one step, and their means over a window of steps.
+    auto sample = [&] {
+      const BoxGeometry b = box_of(world);
+      const BoxStresses st = box_stresses(world, t);
+      WallSample w;
+      w.axial_strain = (b0.height() - b.height()) / b0.height();
+      w.lateral_strain = (b0.width() - b.width()) / b0.width();
+      w.volumetric_strain = (b0.area() - b.area()) / b0.area();
+      w.sigma1 = st.sigma_y();
+      w.sigma3 = st.sigma_x();
+      w.width = b.width();
+      w.height = b.height();
+      return w;
+    };
+    auto make_row = [&](int64_t step, const WallSample& w) {
+      BiaxialRow row;
+      row.step = step;
+      row.time = world.time() - load_time0;
+      row.axial_strain = w.axial_strain;
+      row.lateral_strain = w.lateral_strain;
+      row.volumetric_strain = w.volumetric_strain;
+      row.sigma1 = w.sigma1;
+      row.sigma3 = w.sigma3;
+      row.deviator = w.sigma1 - w.sigma3;
+      row.width = w.width;
+      row.height = w.height;
+      row.bonds_intact = world.bonds_intact();
+      row.bonds_broken_tension = broken_t;
+      row.bonds_broken_shear = broken_s;
+      row.inertial_number = inertial_number(o.strain_rate, mean_diameter, material.density,
+                                            0.5 * (row.sigma1 + row.sigma3));
+      row.kinetic_energy_ratio = kinetic_energy_ratio(world);
+      row.unbalanced_force_ratio = unbalanced_force_ratio(world);
+      return row;
+    };
+
+    BiaxialSummary::Termination end = BiaxialSummary::kConverged;
+    std::string end_message;
+    double peak = -std::numeric_limits<double>::infinity();
+    int64_t step = 0;
+    WallMean row_mean, window_mean;
+    r.rows.push_back(make_row(0, sample()));
+    while (true) {
+      if (o.max_steps > 0 && total_steps() >= o.max_steps) {
+        end = BiaxialSummary::kMaxSteps;
+        end_message = format("max_steps = %lld reached at axial strain %.4g",
+                             static_cast<long long>(o.max_steps), r.final_axial_strain);
+        if (row_mean.count > 0) r.rows.push_back(make_row(step, row_mean.mean()));
+        break;
+      }
+      if (!world.step()) {
+        sum.loading_time_s = seconds_since(t_load);
+        count_breaks(world, breaks_seen, broken_t, broken_s);
+        sum.bonds_broken_tension = broken_t;
+        sum.bonds_broken_shear = broken_s;
+        return unstable("loading");
+      }
+      ++step;
+      ++sum.loading_steps;
+      count_breaks(world, breaks_seen, broken_t, broken_s);
+      const WallSample now = sample();
+      row_mean.add(now);
+      window_mean.add(now);
+      r.final_axial_strain = now.axial_strain;
+      const double instant = std::abs(now.sigma3 / sigma3 - 1.0);
+      r.worst_servo_deviation_instantaneous = std::max(r.worst_servo_deviation_instantaneous, instant);
+      const bool at_end = now.axial_strain >= o.max_axial_strain;
+      bool post_peak = false, servo_lost = false;
+      double deviation = 0.0;
+      if (window_mean.count == o.averaging_steps) {
+        const WallSample w = window_mean.mean();
+        window_mean = WallMean{};
+        const double q = w.sigma1 - w.sigma3;
+        deviation = std::abs(w.sigma3 / sigma3 - 1.0);
+        if (!(deviation <= r.worst_servo_deviation)) {
+          r.worst_servo_deviation = deviation;
+          r.axial_strain_at_worst_servo = w.axial_strain;
+        }
+        if (q > peak) {
+          peak = q;
+          r.peak_deviator = q;
+          r.axial_strain_at_peak = w.axial_strain;
+          r.peak_sigma1 = w.sigma1;
+          r.peak_sigma3 = w.sigma3;
+        }
+        post_peak = o.post_peak_stop_fraction > 0.0 && peak > 0.0 &&
+                    w.axial_strain > r.axial_strain_at_peak && q < o.post_peak_stop_fraction * peak;
+        servo_lost = !(deviation <= o.servo_abort_deviation);
+      }
+      if (step % o.output_every == 0 || at_end || post_peak || servo_lost) {
+        r.rows.push_back(make_row(step, row_mean.mean()));
+        row_mean = WallMean{};
+      }
+      if (servo_lost) {
+        end = BiaxialSummary::kServoFailed;
+        end_message = format("sigma_3 deviated by %.3g %% (abort limit %.3g %%) at axial strain %.4g; "
+                             "the run was stopped",
+                             100.0 * deviation, 100.0 * o.servo_abort_deviation, now.axial_strain);
+        break;
+      }
+      if (at_end) {
+        end_message = format("reached axial strain %.4g", now.axial_strain);
+        break;
+      }
+      if (post_peak) {
+        end_message = format("post-peak stop: deviator %.4g MPa < %.3g x peak %.4g MPa at axial strain %.4g",
+                             (r.rows.back().deviator) * 1e-6, o.post_peak_stop_fraction, peak * 1e-6,
+                             now.axial_strain);
+        break;
+      }
+      servo.update(world, lateral, target, t, dt);
+      if (step % kDtUpdateEvery == 0) update_dt(servo);
+    }
+    sum.loading_time_s = seconds_since(t_load);
+    sum.bonds_broken_tension = broken_t;
+    sum.bonds_broken_shear = broken_s;
+    secant_moduli(r);
+    residual(r);
+    if (end == BiaxialSummary::kConverged && r.worst_servo_deviation > o.servo_tolerance) {
+      end = BiaxialSummary::kServoFailed;
+      end_message += format("; but sigma_3 deviated by up to %.3g %% (tolerance %.3g %%) at axial "
+                            "strain %.4g",
+                            100.0 * r.worst_servo_deviation, 100.0 * o.servo_tolerance,
+                            r.axial_strain_at_worst_servo);
+    }
+    return finish(end, end_message);
+  } catch (const std::exception& e) {
+    return finish(BiaxialSummary::kInvalidInput, std::string("the test could not be set up: ") + e.what());
+  }
+}
+
+void write_biaxial_csv(const BiaxialResult& r, std::ostream& out) {
+  char buf[1024];
+  out << "# demcal biaxial test; compression positive; stresses = wall force / (length x thickness)\n";
+  out << "# material = " << r.material << "\n";
+  std::snprintf(buf, sizeof(buf),
+                "# confining_pressure[Pa] = %.10g\n# thickness[m] = %.10g\n# packing[-] = %.6g\n"
+                "# termination = %s\n",
+                r.confining_pressure, r.thickness, r.packing, to_string(r.summary.termination));
+  out << buf;
+  out << "step[-],time[s],axial_strain[-],lateral_strain[-],volumetric_strain[-],sigma1[Pa],"
+         "sigma3[Pa],deviator[Pa],width[m],height[m],bonds_intact[-],bonds_broken_tension[-],"
+         "bonds_broken_shear[-],inertial_number[-],kinetic_energy_ratio[-],"
+         "unbalanced_force_ratio[-]\n";
+  for (const BiaxialRow& row : r.rows) {
+    std::snprintf(buf, sizeof(buf),
+                  "%lld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%lld,%lld,%lld,%.6g,%.6g,%.6g\n",
+                  static_cast<long long>(row.step), row.time, row.axial_strain, row.lateral_strain,
+                  row.volumetric_strain, row.sigma1, row.sigma3, row.deviator, row.width, row.height,
+                  static_cast<long long>(row.bonds_intact),
+                  static_cast<long long>(row.bonds_broken_tension),
+                  static_cast<long long>(row.bonds_broken_shear), row.inertial_number,
+                  row.kinetic_energy_ratio, row.unbalanced_force_ratio);
+    out << buf;
+  }
+}
+
+void write_biaxial_csv(const BiaxialResult& result, const std::filesystem::path& file) {
+  std::ostringstream text;
+  write_biaxial_csv(result, text);
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  out << text.str();
+  if (!out) throw std::runtime_error("error while writing " + file.string());
+}
+
+}  // namespace demcal::biaxial
