@@ -59,30 +59,4 @@ for rep in $(seq 1 "$repeats"); do
   echo "repeat $rep of $repeats done" >&2
 done
 
-/usr/bin/python3 - "$csv" <<'PY'
-import csv, statistics, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-def med(code, variant, th):
-    v = [float(r["particle_steps_per_second"]) for r in rows
-         if r["code"] == code and r["variant"] == variant and r["threads"] == str(th)]
-    return statistics.median(v), len(v)
-print("particle-steps per second, median of repeats (machine: %s)" % open("/proc/cpuinfo").read().split("model name")[1].split(":")[1].split("\n")[0].strip())
-print("| variant | threads | LAMMPS | demcal | demcal / LAMMPS |")
-print("|---|---|---|---|---|")
-for variant in ("settle", "compress"):
-    for th in (1, 2):
-        l, n = med("lammps", variant, th); d, _ = med("demcal", variant, th)
-        print(f"| {variant} | {th} | {l:.3g} | {d:.3g} | {d / l:.2f} |")
-print("| variant | threads | demcal compress | demcal bonded | bonded / unbonded |")
-print("|---|---|---|---|---|")
-for th in (1, 2):
-    u, _ = med("demcal", "compress", th); b, _ = med("demcal", "bonded", th)
-    print(f"| bonded | {th} | {u:.3g} | {b:.3g} | {b / u:.2f} |")
-print("| compress variant (1 thread) | demcal psps | / full model |")
-print("|---|---|---|")
-full, _ = med("demcal", "compress", 1)
-for f in ("norotation", "nodashpot", "bare"):
-    v, _ = med("demcal", "compress_" + f, 1)
-    print(f"| {f} | {v:.3g} | {v / full:.2f} |")
-print(f"({n} repeats; raw figures in {sys.argv[1]})")
-PY
+/usr/bin/python3 "$root/reports/bench/summarize.py" "$csv"
