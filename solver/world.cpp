@@ -657,7 +657,7 @@ double World::critical_time_step() {
     }
     for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
       const LineWall& w = walls_[wc_wall_[c]];
-      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      const double un = wall_overlap(i, w);
       if (un <= 0.0) continue;
       const PairConstants& pc = materials_.pair(material_[i], w.material);
       double k_n = pc.normal_constant, k_s = pc.shear_constant;
@@ -737,6 +737,10 @@ void World::finish_step() {
 // Measurements
 // ----------------------------------------------------------------------------------------
 
+double World::wall_overlap(int i, const LineWall& w) const {
+  return radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+}
+
 double World::kinetic_energy() const {
   return deterministic_sum(pos_.size(), [&](std::size_t i) {
     if (!active_[i]) return 0.0;
@@ -747,18 +751,18 @@ double World::kinetic_energy() const {
 ContactStats World::contact_stats() const {
   ContactStats s;
   const int n = num_particles();
+  // The constructor builds the lists, so row_start_ and wrow_start_ always have n + 1 entries.
   for (int i = 0; i < n; ++i) {
-    for (int p = row_start_.empty() ? 0 : row_start_[i]; !row_start_.empty() && p < row_start_[i + 1]; ++p) {
+    for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) {
       const double un = pair_sum_r_[p] - norm(pos_[pair_j_[p]] - pos_[i]);
       if (un > 0.0) {
         ++s.contacts;
         s.max_overlap = std::max(s.max_overlap, un);
       }
     }
-    if (wrow_start_.empty()) continue;
     for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
       const LineWall& w = walls_[wc_wall_[c]];
-      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      const double un = wall_overlap(i, w);
       if (un > 0.0) {
         ++s.wall_contacts;
         s.max_overlap = std::max(s.max_overlap, un);
@@ -801,7 +805,7 @@ EnergyBreakdown World::energy() const {
     }
     for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c) {
       const LineWall& w = walls_[wc_wall_[c]];
-      const double un = radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+      const double un = wall_overlap(i, w);
       if (un <= 0.0) continue;
       const PairConstants& pc = materials_.pair(material_[i], w.material);
       if (hertz) {

@@ -231,6 +231,8 @@ class World {
   void dispatch_integrate();
   void finish_step();
   void compute_domain();
+  /// Overlap [m] of internal particle i with line wall w (negative when apart).
+  double wall_overlap(int i, const LineWall& w) const;
   struct IdView {
     int64_t version = -1;
     std::vector<Vec2> pos, vel, contact_force;
