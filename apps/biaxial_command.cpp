@@ -1,18 +1,13 @@
 #include "biaxial_command.h"
 
-#include <atomic>
-#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <thread>
+#include <mutex>
 
-#include <nlohmann/json.hpp>
-
-#include "calibration/mohr_coulomb.h"
-#include "demcal_version.h"
+#include "calibration/biaxial_suite.h"
+#include "calibration/suite_report.h"
 #include "exit_codes.h"
-#include "experiments/biaxial/biaxial_test.h"
 #include "experiments/biaxial/material_file.h"
 #include "experiments/scene/config_error.h"
 
@@ -20,62 +15,61 @@ namespace demcal::cli {
 
 namespace {
 
-using biaxial::BiaxialOptions;
-using biaxial::BiaxialResult;
-using biaxial::BiaxialSummary;
-using ojson = nlohmann::ordered_json;
-
-ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
-
-std::string pressure_label(double mpa) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", mpa);
-  return buf;
+/// The interpreter for the figure scripts: $DEMCAL_PYTHON, /usr/bin/python3 (Debian's, which
+/// has python3-matplotlib), or python3 on the PATH.
+std::string python_interpreter() {
+  if (const char* p = std::getenv("DEMCAL_PYTHON"); p && *p) return p;
+  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
 }
 
-ojson result_json(const BiaxialResult& r) {
-  const BiaxialSummary& s = r.summary;
-  return ojson{{"confining_pressure_Pa", r.confining_pressure},
-               {"termination", biaxial::to_string(s.termination)},
-               {"message", s.message},
-               {"thickness_m", r.thickness},
-               {"peak_deviator_Pa", number(r.peak_deviator)},
-               {"axial_strain_at_peak", number(r.axial_strain_at_peak)},
-               {"peak_sigma1_Pa", number(r.peak_sigma1)},
-               {"peak_sigma3_Pa", number(r.peak_sigma3)},
-               {"residual_deviator_Pa", number(r.residual_deviator)},
-               {"youngs_modulus_Pa", number(r.youngs_modulus)},
-               {"poisson_ratio", number(r.poisson_ratio)},
-               {"worst_servo_deviation", number(r.worst_servo_deviation)},
-               {"worst_servo_deviation_instantaneous", number(r.worst_servo_deviation_instantaneous)},
-               {"final_axial_strain", number(r.final_axial_strain)},
-               {"bonds_created", s.bonds_created},
-               {"bonds_broken_tension", s.bonds_broken_tension},
-               {"bonds_broken_shear", s.bonds_broken_shear},
-               {"confinement_steps", s.confinement_steps},
-               {"loading_steps", s.loading_steps},
-               {"dt_s", s.dt_s},
-               {"dt_critical_s", s.dt_critical_s},
-               {"threads", s.threads},
-               {"total_time_s", s.total_time_s},
-               {"particle_steps_per_second", s.particle_steps_per_second}};
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Draws the figures of `dir`; returns false (and says why on `err`) when it could not.
+bool draw_figures(const std::filesystem::path& dir, const std::string& paper_peaks, std::ostream& err) {
+  const std::filesystem::path script =
+      std::filesystem::path(DEMCAL_SOURCE_DIR) / "reports" / "biaxial" / "plot_biaxial.py";
+  if (!std::filesystem::exists(script)) {
+    err << "warning: no figures: " << script.string() << " not found\n";
+    return false;
+  }
+  std::string cmd = shell_quote(python_interpreter()) + " " + shell_quote(script.string()) + " " +
+                    shell_quote(dir.string()) + " --quiet";
+  if (!paper_peaks.empty()) cmd += " --paper " + shell_quote(paper_peaks);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    err << "warning: the figures could not be drawn (" << cmd << " returned " << rc
+        << "); the results are written\n";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
 
 CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   CLI::App* cmd = app.add_subcommand(
-      "biaxial", "Biaxial compression tests of a DEM rock material at several confining pressures");
+      "biaxial", "Biaxial suite of a DEM rock material: tests at several confining pressures and "
+                 "specimen seeds, Mohr-Coulomb envelopes, figures");
   cmd->footer("Material format: experiments/biaxial/material_file.h (example: "
-              "data/materials/li2022.toml).\nExit codes: 0 all tests converged, 2 a bad material "
-              "file or command line, 3 the specimen or a test failed, 1 an output error.\n");
+              "data/materials/li2022.toml).\nOutputs: calibration/suite_report.h.\nExit codes: 0 "
+              "every test converged (envelope or not), 2 a bad material file or command line, 3 the specimen or a "
+              "test failed, 1 an output error.\n");
   cmd->add_option("material", a.material, "Material file (TOML)")->required();
   cmd->add_option("--out", a.out, "Output folder (default out/biaxial_<material name>)");
-  cmd->add_option("--pressure", a.pressures_mpa, "Confining pressures [MPa] (default 10 20 40 60 80)")
+  cmd->add_option("--pressures,--pressure", a.pressures_mpa,
+                  "Confining pressures [MPa], comma-separated (default 10,20,40,60,80)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", a.seed, "First specimen seed (default 1)");
+  cmd->add_option("--seeds", a.seeds, "Number of specimen seeds: seed, seed+1, ... (default 1)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--width", a.width, "Specimen width [m] (default 4000)")->check(CLI::PositiveNumber);
   cmd->add_option("--height", a.height, "Specimen height [m] (default 8000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", a.seed, "Specimen seed (default 1)");
   cmd->add_option("--compaction", a.compaction_mpa, "Specimen compaction stress [MPa] (default 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--strain-rate", a.strain_rate, "Axial strain rate [1/s] (default 2e-5)")
@@ -85,13 +79,20 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--post-peak-stop", a.post_peak_stop,
                   "Stop when the deviator falls below this fraction of the peak (default 0: off)")
       ->check(CLI::Range(0.0, 0.999));
+  cmd->add_option("--dt", a.dt, "Time step [s] of the tests (default 0.05; the specimen is always prepared at 0.05 s, so\n"
+                                  "changing dt keeps the specimen)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bond-after-confinement", a.bond_after_confinement,
                 "Create the bonds at sigma_3 instead of at the compaction stress");
   cmd->add_option("--threads", a.threads, "OpenMP threads per test (default 1; 0 = OpenMP default)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--jobs", a.jobs, "Tests run at the same time (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", a.jobs, "Tests run at the same time (default 0: cores / threads)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--paper", a.paper_peaks, "PEAKS.csv to overlay on the Mohr figure "
+                                            "(e.g. data/biaxial/li2022_peaks.csv)");
+  cmd->add_flag("--no-figures", a.no_figures, "Do not draw the figures");
   cmd->add_flag("--quiet", a.quiet, "Only the envelope line on stdout");
   return cmd;
 }
@@ -104,21 +105,29 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
     err << "error: " << e.what() << "\n";
     return kExitInvalidInput;
   }
-  biaxial::SpecimenOptions so;
-  so.width = a.width;
-  so.height = a.height;
-  so.seed = a.seed;
-  so.compaction_stress = a.compaction_mpa * 1e6;
-  so.threads = a.threads;
-  BiaxialOptions bo;
-  bo.strain_rate = a.strain_rate;
-  bo.max_axial_strain = a.max_strain;
-  bo.post_peak_stop_fraction = a.post_peak_stop;
-  bo.wall_friction = a.wall_friction;
-  bo.bond_after_confinement = a.bond_after_confinement;
-  bo.threads = a.threads;
+  if (!a.paper_peaks.empty() && !std::filesystem::exists(a.paper_peaks)) {
+    err << "error: --paper " << a.paper_peaks << ": no such file\n";
+    return kExitInvalidInput;
+  }
+  calibration::BiaxialSuiteOptions o;
+  o.confining_pressures.clear();
+  for (double p : a.pressures_mpa) o.confining_pressures.push_back(p * 1e6);
+  o.seeds.clear();
+  for (int k = 0; k < a.seeds; ++k) o.seeds.push_back(a.seed + static_cast<uint64_t>(k));
+  o.specimen.width = a.width;
+  o.specimen.height = a.height;
+  o.specimen.compaction_stress = a.compaction_mpa * 1e6;
+  o.specimen.threads = a.threads;
+  o.test.dt = a.dt;
+  o.test.strain_rate = a.strain_rate;
+  o.test.max_axial_strain = a.max_strain;
+  o.test.post_peak_stop_fraction = a.post_peak_stop;
+  o.test.wall_friction = a.wall_friction;
+  o.test.bond_after_confinement = a.bond_after_confinement;
+  o.test.threads = a.threads;
+  o.jobs = a.jobs;
   std::string problem;
-  if (!so.IsValid(&problem) || !bo.IsValid(&problem)) {
+  if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";
     return kExitInvalidInput;
   }
@@ -132,110 +141,49 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
     return kExitError;
   }
 
-  const biaxial::Specimen specimen = biaxial::build_specimen(material, so);
-  if (!a.quiet) out << specimen.BriefReport();
-  ojson summary{{"version", DEMCAL_VERSION},
-                {"material_file", a.material},
-                {"material", material.name},
-                {"specimen",
-                 {{"status", biaxial::to_string(specimen.status)},
-                  {"message", specimen.message},
-                  {"seed", a.seed},
-                  {"particles", specimen.size()},
-                  {"width_m", specimen.box.width()},
-                  {"height_m", specimen.box.height()},
-                  {"packing", specimen.packing},
-                  {"packing_thickness_m", specimen.packing_thickness},
-                  {"compaction_stress_Pa", specimen.compaction_stress},
-                  {"build_time_s", specimen.build_time_s}}},
-                {"options",
-                 {{"strain_rate_per_s", bo.strain_rate},
-                  {"max_axial_strain", bo.max_axial_strain},
-                  {"post_peak_stop_fraction", bo.post_peak_stop_fraction},
-                  {"wall_friction", bo.wall_friction},
-                  {"bond_after_confinement", bo.bond_after_confinement},
-                  {"dt_s", bo.dt},
-                  {"threads", bo.threads},
-                  {"jobs", a.jobs}}}};
-  if (!specimen.ok()) {
-    err << "error: the specimen could not be prepared: " << specimen.message << "\n";
-    std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
-    return kExitRunFailed;
+  calibration::SuiteProgress progress;
+  if (!a.quiet)
+    progress = [&](const calibration::SuiteTest& t, int done, int total) {
+      char line[320];
+      std::snprintf(line, sizeof line, "[%d/%d] seed %llu, sigma_3 %g MPa: %s, peak %.4g MPa, %.1f s\n", done,
+                    total, static_cast<unsigned long long>(t.seed), t.confining_pressure * 1e-6,
+                    biaxial::to_string(t.result.summary.termination), t.result.peak_deviator * 1e-6,
+                    t.result.summary.total_time_s);
+      out << line << std::flush;
+    };
+  const calibration::BiaxialSuiteResult r = calibration::run_biaxial_suite(material, o, progress);
+  if (r.status == calibration::BiaxialSuiteResult::kInvalidInput) {
+    err << "error: " << r.message << "\n";
+    return kExitInvalidInput;
   }
-
-  // The tests, `jobs` at a time (each is independent and deterministic).
-  std::vector<BiaxialResult> results(a.pressures_mpa.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k = next++; k < results.size(); k = next++) {
-      BiaxialOptions o = bo;
-      o.confining_pressure = a.pressures_mpa[k] * 1e6;
-      results[k] = biaxial::run_biaxial_test(material, specimen, o);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 1; j < a.jobs && j < static_cast<int>(results.size()); ++j) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-
-  bool all_ok = true;
-  std::vector<calibration::FailureState> peaks;
-  std::ofstream peaks_csv(dir / "peaks.csv");
-  peaks_csv << "# peaks of demcal biaxial " << a.material << " (thickness " << results.front().thickness
-            << " m); fit: demcal mohr-coulomb peaks.csv\nsigma3[MPa],deviator[MPa]\n";
-  summary["tests"] = ojson::array();
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const BiaxialResult& r = results[k];
-    const std::string file = "biaxial_" + pressure_label(a.pressures_mpa[k]) + "MPa.csv";
-    try {
-      biaxial::write_biaxial_csv(r, dir / file);
-    } catch (const std::exception& e) {
-      err << "error: " << e.what() << "\n";
-      return kExitError;
-    }
-    ojson j = result_json(r);
-    j["curve"] = file;
-    summary["tests"].push_back(j);
-    if (!a.quiet) {
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "sigma_3 %7.3g MPa: %-12s peak %8.4g MPa at %6.4f, residual %8.4g MPa, E %7.4g GPa, "
-                    "nu %5.3f, servo %.3g %%, %.3g s\n",
-                    a.pressures_mpa[k], biaxial::to_string(r.summary.termination), r.peak_deviator * 1e-6,
-                    r.axial_strain_at_peak, r.residual_deviator * 1e-6, r.youngs_modulus * 1e-9,
-                    r.poisson_ratio, 100.0 * r.worst_servo_deviation, r.summary.total_time_s);
-      out << line;
-      if (!r.ok()) out << "  " << r.summary.message << "\n";
-    }
-    if (!r.ok()) {
-      all_ok = false;
-      continue;
-    }
-    peaks.push_back({r.confining_pressure, r.confining_pressure + r.peak_deviator});
-    peaks_csv << pressure_label(a.pressures_mpa[k]) << "," << r.peak_deviator * 1e-6 << "\n";
-  }
-  if (peaks.size() >= 2) {
-    const calibration::MohrCoulombEnvelope env = calibration::fit_mohr_coulomb(peaks);
-    char line[256];
-    if (env.ok())
-      std::snprintf(line, sizeof line,
-                    "Mohr-Coulomb (sigma1 on sigma3, %zu peaks, t = %.4g m): c = %.4g MPa, phi = %.4g deg\n",
-                    peaks.size(), results.front().thickness, env.cohesion * 1e-6, env.friction_angle_deg);
-    else
-      std::snprintf(line, sizeof line, "Mohr-Coulomb: no envelope (%s)\n", env.message.c_str());
-    out << line;
-    summary["envelope"] = {{"ok", env.ok()},
-                           {"cohesion_Pa", number(env.cohesion)},
-                           {"friction_angle_deg", number(env.friction_angle_deg)},
-                           {"message", env.message}};
-  }
-  std::ofstream summary_file(dir / "summary.json");
-  summary_file << summary.dump(2) << "\n";
-  if (!summary_file || !peaks_csv) {
-    err << "error: cannot write the outputs in " << dir.string() << "\n";
+  try {
+    calibration::write_suite_outputs(r, o, a.material, dir);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
     return kExitError;
   }
-  return all_ok ? kExitOk : kExitRunFailed;
+  if (a.quiet) {
+    const calibration::MohrCoulombEnvelope& e = r.envelope();
+    char line[256];
+    if (e.ok())
+      std::snprintf(line, sizeof line, "c = %.4g MPa, phi = %.4g deg, R^2 = %.4f\n", e.cohesion * 1e-6,
+                    e.friction_angle_deg, e.r_squared);
+    else
+      std::snprintf(line, sizeof line, "no envelope: %s\n", e.message.c_str());
+    out << line;
+  } else {
+    for (const calibration::SuiteSeed& s : r.seeds)
+      if (!s.specimen.ok()) out << "specimen of seed " << s.seed << ": " << s.specimen.message << "\n";
+    out << calibration::suite_table(r);
+    if (!r.ok()) out << "suite: " << calibration::to_string(r.status) << ": " << r.message << "\n";
+  }
+  if (!a.no_figures) draw_figures(dir, a.paper_peaks, err);
+  if (!a.quiet) out << "outputs in " << dir.string() << "\n";
+  // Exit 0 when every test finished, even if no envelope could be fitted (one pressure, or
+  // phi <= 0): the envelope's status says so in summary.json.
+  const bool all_finished =
+      r.ok() || r.status == calibration::BiaxialSuiteResult::kNoEnvelope;
+  return all_finished ? kExitOk : kExitRunFailed;
 }
 
 }  // namespace demcal::cli

@@ -1,15 +1,19 @@
-// `demcal biaxial MATERIAL.toml [--pressure MPa ...] [--out DIR] [options]`: biaxial
-// compression tests of a material file (experiments/biaxial/material_file.h) at several
-// confining pressures on one specimen (experiments/biaxial/specimen.h), and the Mohr-Coulomb
-// envelope of their peaks (calibration/mohr_coulomb.h).
+// `demcal biaxial MATERIAL.toml [--pressures 10,20,40,60,80] [--seed N] [--seeds K]
+// [--out DIR] [options]`: the biaxial suite (calibration/biaxial_suite.h) of a material file
+// (experiments/biaxial/material_file.h): tests at every confining pressure on K specimens
+// (seeds N, N+1, ..., N+K-1), the Mohr-Coulomb envelopes of their peaks and residuals, and the
+// figures.
 //
 // Output folder (default out/biaxial_<material name>):
 //   material.toml        the material as used (written back by the material writer)
-//   biaxial_<P>MPa.csv   the curve of each test (units in the header, thickness in a comment)
-//   peaks.csv            sigma3[MPa],deviator[MPa] of the converged tests (demcal mohr-coulomb)
-//   summary.json         specimen, options, every test's results and summary, the envelope
-// One line per test and the envelope on stdout.
-// Exit codes (exit_codes.h): 0 every test converged, 2 a bad material file or command line,
+//   summary.json, tests.csv, peaks.csv, residuals.csv, curves/   see calibration/suite_report.h
+//   stress_strain.png, mohr.png, bonds.png   drawn by reports/biaxial/plot_biaxial.py (python3
+//                        with matplotlib; the interpreter is $DEMCAL_PYTHON, else
+//                        /usr/bin/python3, else python3 on the PATH); --no-figures skips them.
+//                        A figure that cannot be drawn is a warning, not a failure.
+// A progress line per finished test, then the table and the envelopes on stdout.
+// Exit codes (exit_codes.h): 0 every test converged (whether an envelope could be fitted
+// or not: summary.json's envelope.status says), 2 a bad material file or command line,
 // 3 the specimen or a test failed (unstable, servo failed, step limit), 1 an output that
 // cannot be written.
 #pragma once
@@ -29,7 +33,8 @@ struct BiaxialArguments {
   std::vector<double> pressures_mpa = {10.0, 20.0, 40.0, 60.0, 80.0};  ///< the paper's
   double width = 4000.0;              ///< specimen width [m]
   double height = 8000.0;             ///< specimen height [m]
-  uint64_t seed = 1;
+  uint64_t seed = 1;                  ///< first specimen seed
+  int seeds = 1;                      ///< number of specimen seeds (seed, seed + 1, ...)
   double compaction_mpa = 2.0;        ///< specimen compaction stress [MPa]
   double strain_rate = 2.0e-5;        ///< [1/s]
   double max_strain = 0.2;            ///< [-]
@@ -37,8 +42,11 @@ struct BiaxialArguments {
   double wall_friction = 0.0;         ///< [-]
   bool bond_after_confinement = false;
   int threads = 1;                    ///< per test
-  int jobs = 1;                       ///< tests run at the same time
+  double dt = 0.05;                   ///< time step [s] of the tests (the specimen keeps its own)
+  int jobs = 0;                       ///< tests run at the same time; 0 = cores / threads
   bool quiet = false;
+  bool no_figures = false;
+  std::string paper_peaks;            ///< PEAKS.csv overlaid on the Mohr figure (optional)
 };
 
 /// Registers `biaxial` on the app; the arguments land in `args`.

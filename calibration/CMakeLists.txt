@@ -1,11 +1,14 @@
 # Calibration: Mohr-Coulomb envelopes from failure states (mohr_coulomb.h) and their input files
-# (peaks_csv.h); later parameter spaces, objectives and the NLopt/Ceres drivers.
+# (peaks_csv.h); biaxial suites over pressures and seeds (biaxial_suite.h) and their outputs
+# (suite_report.h); later parameter spaces, objectives and the NLopt/Ceres drivers.
 add_library(demcal_calibration STATIC
+  biaxial_suite.cpp
   mohr_coulomb.cpp
   peaks_csv.cpp
+  suite_report.cpp
 )
 target_include_directories(demcal_calibration
   PUBLIC ${CMAKE_SOURCE_DIR}
-  PRIVATE ${FCCP_INCLUDE_DIR})
+  PRIVATE ${FCCP_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(demcal_calibration
-  PUBLIC demcal_solver Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PUBLIC demcal_experiments demcal_solver Eigen3::Eigen nlohmann_json::nlohmann_json)
