@@ -14,10 +14,12 @@ bool BondParameters::IsValid(std::string* error) const {
     return fail("bond youngs_modulus must be > 0");
   if (!(shear_modulus > 0.0) || !std::isfinite(shear_modulus))
     return fail("bond shear_modulus must be > 0");
-  if (!(tensile_strength > 0.0) || !std::isfinite(tensile_strength))
-    return fail("bond tensile_strength must be > 0");
-  if (!(shear_strength > 0.0) || !std::isfinite(shear_strength))
-    return fail("bond shear_strength must be > 0");
+  // A zero strength is allowed: such a bond breaks at its first step (tension >= 0, or
+  // |F_s| >= 0), so the material is in effect unbonded and every break is still logged.
+  if (!(tensile_strength >= 0.0) || !std::isfinite(tensile_strength))
+    return fail("bond tensile_strength must be >= 0 and finite");
+  if (!(shear_strength >= 0.0) || !std::isfinite(shear_strength))
+    return fail("bond shear_strength must be >= 0 and finite");
   return true;
 }
 

@@ -26,8 +26,8 @@ enum class BondShearCriterion {
 struct BondParameters {
   double youngs_modulus = 0.0;    ///< E_b [Pa]
   double shear_modulus = 0.0;     ///< G_b [Pa]
-  double tensile_strength = 0.0;  ///< T [Pa]
-  double shear_strength = 0.0;    ///< C [Pa]
+  double tensile_strength = 0.0;  ///< T [Pa], >= 0 (0: the bond breaks at its first step)
+  double shear_strength = 0.0;    ///< C [Pa], >= 0 (0: the bond breaks at its first step)
   BondLength length = BondLength::kSumOfRadii;
   BondShearCriterion shear_criterion = BondShearCriterion::kStrength;
 

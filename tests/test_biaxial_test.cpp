@@ -181,7 +181,7 @@ TEST_CASE("bad biaxial input is reported in the summary, never thrown", "[biaxia
   CHECK(r.summary.message.find("not_settled") != std::string::npos);
 
   DemMaterial bad = paper_material();
-  bad.bond.shear_strength = 0.0;
+  bad.bond.shear_strength = -1.0;  // 0 is allowed (unbonded), negative is not
   CHECK(run_biaxial_test(bad, small_specimen(), quick_options()).summary.termination ==
         BiaxialSummary::kInvalidInput);
 

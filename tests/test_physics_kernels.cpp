@@ -148,7 +148,7 @@ TEST_CASE("Bond constants from make_bond", "[physics]") {
 
   // Invalid parameters are refused with a message.
   BondParameters bad = p;
-  bad.tensile_strength = 0.0;
+  bad.tensile_strength = -1.0;  // 0 is allowed (breaks at once), negative is not
   std::string err;
   CHECK_FALSE(bad.IsValid(&err));
   CHECK_FALSE(err.empty());

@@ -97,7 +97,9 @@ void residual(BiaxialResult& r) {
       sum += row.deviator;
       ++n;
     }
-  if (n > 0) r.residual_deviator = sum / n;
+  // A loading shorter than an output interval or two has no row whose (interval-mean)
+  // strain lies in the last 10 %: the last row stands for the end rather than a NaN.
+  r.residual_deviator = n > 0 ? sum / n : r.rows.back().deviator;
 }
 
 }  // namespace
@@ -124,6 +126,8 @@ bool BiaxialOptions::IsValid(std::string* error) const {
   if (!(max_axial_strain > 0.0 && max_axial_strain < 1.0)) return fail("max_axial_strain must be in (0, 1)");
   if (!(post_peak_stop_fraction >= 0.0 && post_peak_stop_fraction < 1.0))
     return fail("post_peak_stop_fraction must be in [0, 1) (0 = off)");
+  if (!(post_peak_min_strain >= 0.0 && post_peak_min_strain < 1.0))
+    return fail("post_peak_min_strain must be in [0, 1)");
   if (output_every < 1) return fail("output_every must be >= 1 [steps]");
   if (!(dt >= 0.0) || !std::isfinite(dt)) return fail("dt must be >= 0 [s] (0 = dt_safety)");
   if (dt == 0.0 && !positive(dt_safety)) return fail("dt = 0 needs dt_safety > 0");
@@ -383,7 +387,11 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       const bool at_end = now.axial_strain >= o.max_axial_strain;
       bool post_peak = false, servo_lost = false;
       double deviation = 0.0;
-      if (window_mean.count == o.averaging_steps) {
+      // A loading shorter than one window (a small max_axial_strain) would otherwise end
+      // "converged" with no window at all: peak 0, servo never checked. Its only, partial
+      // window is then evaluated at the end (tests/test_biaxial_hard_cases.cpp).
+      const bool only_window = at_end && peak == -std::numeric_limits<double>::infinity();
+      if (window_mean.count == o.averaging_steps || only_window) {
         const WallSample w = window_mean.mean();
         window_mean = WallMean{};
         const double q = w.sigma1 - w.sigma3;
@@ -399,8 +407,11 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
           r.peak_sigma1 = w.sigma1;
           r.peak_sigma3 = w.sigma3;
         }
+        // The strain margin keeps the noise of the first windows (q near 0, a "peak" of a few
+        // kPa followed by a smaller window) from ending the test before the loading has begun.
         post_peak = o.post_peak_stop_fraction > 0.0 && peak > 0.0 &&
-                    w.axial_strain > r.axial_strain_at_peak && q < o.post_peak_stop_fraction * peak;
+                    w.axial_strain >= r.axial_strain_at_peak + o.post_peak_min_strain &&
+                    q < o.post_peak_stop_fraction * peak;
         servo_lost = !(deviation <= o.servo_abort_deviation);
       }
       if (step % o.output_every == 0 || at_end || post_peak || servo_lost) {

@@ -15,7 +15,8 @@
 //   4. Loading: the platens (bottom and top walls) move towards each other at constant speed,
 //      each at strain_rate x H0 / 2 (H0 = height at the start of loading); the lateral walls
 //      servo to sigma_3. Until max_axial_strain, or (post_peak_stop_fraction > 0) until the
-//      deviator has fallen below that fraction of the peak after the peak.
+//      deviator has fallen below that fraction of the peak, at least post_peak_min_strain
+//      beyond the strain at the peak.
 //
 // Measurements (compression positive; t = the stress thickness, reported as thickness_m):
 //   sigma_1 = (sigma_bottom + sigma_top) / 2, sigma_wall = platen force / (W t)
@@ -35,9 +36,11 @@
 // single-step deviation is reported beside (worst_servo_deviation_instantaneous).
 //
 // Results:
-//   peak deviator q_peak and the axial strain at the peak (the largest window mean);
+//   peak deviator q_peak and the axial strain at the peak (the largest window mean; a
+//     loading shorter than one window has one, partial window);
 //   residual deviator: the mean deviator of the curve rows in the last 10 % of the axial
-//     strain reached (eps_a >= 0.9 eps_end), i.e. between 18 % and 20 % for a full test;
+//     strain reached (eps_a >= 0.9 eps_end), i.e. between 18 % and 20 % for a full test
+//     (the last row when no row lies there: a loading of a few output intervals);
 //   Young's modulus E: secant at half the peak, E = q_50 / eps_a,50, with eps_a,50 the axial
 //     strain (linearly interpolated between rows) where q first reaches q_peak / 2;
 //   Poisson's ratio nu = -eps_l,50 / eps_a,50, the lateral strain at the same point.
@@ -77,6 +80,10 @@ struct BiaxialOptions {
   /// Stop once, after the peak, the deviator has fallen below this fraction of the peak
   /// [-]; 0 = off (run to max_axial_strain). In [0, 1).
   double post_peak_stop_fraction = 0.0;
+  /// The post-peak stop needs at least this axial strain beyond the strain at the peak [-]
+  /// (default 0.005): without it the noise of the first windows of the loading (q near 0)
+  /// looks like a peak followed by a drop.
+  double post_peak_min_strain = 0.005;
   int output_every = 100;              ///< steps between two rows of the curve
   /// Window [steps] of the wall-stress means that define the peak, the post-peak stop and
   /// the servo deviation (see the file comment). Default 100 (5 s at dt = 0.05 s).

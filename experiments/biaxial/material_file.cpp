@@ -50,8 +50,14 @@ void read_bonds(TableReader t, DemMaterial& m) {
   };
   b.youngs_modulus = positive("youngs_modulus", "Pa");
   b.shear_modulus = positive("shear_modulus", "Pa");
-  b.tensile_strength = positive("tensile_strength", "Pa");
-  b.shear_strength = positive("shear_strength", "Pa");
+  // Zero strengths are allowed (solver/bond.h): the bonds break at their first step.
+  auto non_negative = [&](const char* key, const char* unit) {
+    const double v = t.number(key, unit);
+    if (!(v >= 0.0)) t.fail(key, std::string("must be >= 0 [") + unit + "]");
+    return v;
+  };
+  b.tensile_strength = non_negative("tensile_strength", "Pa");
+  b.shear_strength = non_negative("shear_strength", "Pa");
   b.length = t.choice_or("length", "sum_of_radii", {"sum_of_radii", "bonding_distance"}) ==
                      "sum_of_radii"
                  ? BondLength::kSumOfRadii

@@ -13,8 +13,8 @@
 //   [bonds]
 //   youngs_modulus = 2.0e8          # E_b [Pa]
 //   shear_modulus = 2.0e8           # G_b [Pa]
-//   tensile_strength = 1.0e7        # T [Pa]
-//   shear_strength = 2.0e7          # C [Pa]
+//   tensile_strength = 1.0e7        # T [Pa] (>= 0; 0 = bonds break at once: unbonded)
+//   shear_strength = 2.0e7          # C [Pa] (>= 0)
 //   length = "sum_of_radii"         # or "bonding_distance"         (optional)
 //   shear_criterion = "strength"    # or "coulomb"                  (optional)
 //   gap_tolerance = 0.0             # [m]                           (optional)
