@@ -1,5 +1,6 @@
 #include "biaxial_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -72,12 +73,16 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--height", a.height, "Specimen height [m] (default 8000)")->check(CLI::PositiveNumber);
   cmd->add_option("--compaction", a.compaction_mpa, "Specimen compaction stress [MPa] (default 2)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--strain-rate", a.strain_rate, "Axial strain rate [1/s] (default 2e-5)")
+  cmd->add_option("--profile", a.profile,
+                  "Test settings: paper (2e-5 /s to 20 % strain, full curves; default) or fast "
+                  "(8e-5 /s, stop at 70 % of the peak after the peak: for calibration)")
+      ->check(CLI::IsMember({"paper", "fast"}));
+  cmd->add_option("--strain-rate", a.strain_rate, "Axial strain rate [1/s] (paper 2e-5, fast 8e-5)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-strain", a.max_strain, "Axial strain at the end [-] (default 0.2)")
       ->check(CLI::Range(1e-9, 0.999));
   cmd->add_option("--post-peak-stop", a.post_peak_stop,
-                  "Stop when the deviator falls below this fraction of the peak (default 0: off)")
+                  "Stop when the deviator falls below this fraction of the peak (paper 0: off, fast 0.7)")
       ->check(CLI::Range(0.0, 0.999));
   cmd->add_option("--dt", a.dt, "Time step [s] of the tests (default 0.05; the specimen is always prepared at 0.05 s, so\n"
                                   "changing dt keeps the specimen)")
@@ -109,7 +114,8 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
     err << "error: --paper " << a.paper_peaks << ": no such file\n";
     return kExitInvalidInput;
   }
-  calibration::BiaxialSuiteOptions o;
+  calibration::BiaxialSuiteOptions o = calibration::suite_profile(
+      a.profile == "fast" ? calibration::SuiteProfile::kFast : calibration::SuiteProfile::kPaper);
   o.confining_pressures.clear();
   for (double p : a.pressures_mpa) o.confining_pressures.push_back(p * 1e6);
   o.seeds.clear();
@@ -119,9 +125,9 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   o.specimen.compaction_stress = a.compaction_mpa * 1e6;
   o.specimen.threads = a.threads;
   o.test.dt = a.dt;
-  o.test.strain_rate = a.strain_rate;
-  o.test.max_axial_strain = a.max_strain;
-  o.test.post_peak_stop_fraction = a.post_peak_stop;
+  if (!std::isnan(a.strain_rate)) o.test.strain_rate = a.strain_rate;
+  if (!std::isnan(a.max_strain)) o.test.max_axial_strain = a.max_strain;
+  if (!std::isnan(a.post_peak_stop)) o.test.post_peak_stop_fraction = a.post_peak_stop;
   o.test.wall_friction = a.wall_friction;
   o.test.bond_after_confinement = a.bond_after_confinement;
   o.test.threads = a.threads;

@@ -18,6 +18,7 @@
 // cannot be written.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 #include <string>
@@ -36,9 +37,11 @@ struct BiaxialArguments {
   uint64_t seed = 1;                  ///< first specimen seed
   int seeds = 1;                      ///< number of specimen seeds (seed, seed + 1, ...)
   double compaction_mpa = 2.0;        ///< specimen compaction stress [MPa]
-  double strain_rate = 2.0e-5;        ///< [1/s]
-  double max_strain = 0.2;            ///< [-]
-  double post_peak_stop = 0.0;        ///< fraction of the peak [-]; 0 = off
+  std::string profile = "paper";      ///< calibration/biaxial_suite.h SuiteProfile
+  // NaN: the profile's value.
+  double strain_rate = std::nan("");  ///< [1/s]
+  double max_strain = std::nan("");   ///< [-]
+  double post_peak_stop = std::nan("");  ///< fraction of the peak [-]; 0 = off
   double wall_friction = 0.0;         ///< [-]
   bool bond_after_confinement = false;
   int threads = 1;                    ///< per test

@@ -58,6 +58,19 @@ bool BiaxialSuiteOptions::IsValid(std::string* error) const {
   return true;
 }
 
+const char* to_string(SuiteProfile profile) {
+  return profile == SuiteProfile::kFast ? "fast" : "paper";
+}
+
+BiaxialSuiteOptions suite_profile(SuiteProfile profile) {
+  BiaxialSuiteOptions o;  // kPaper: the defaults of BiaxialOptions (2e-5 /s to 20 %)
+  if (profile == SuiteProfile::kFast) {
+    o.test.strain_rate = 8e-5;
+    o.test.post_peak_stop_fraction = 0.7;
+  }
+  return o;
+}
+
 SeedSpread seed_spread(const std::vector<double>& values) {
   SeedSpread s;
   std::vector<double> v;

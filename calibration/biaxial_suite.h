@@ -56,6 +56,21 @@ struct BiaxialSuiteOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// Named settings of the test (reports/biaxial/README.md, "Speed against error", for the
+/// measurements behind them). Both: 4 km x 8 km specimen (1670 particles of the paper's mix),
+/// dt = 0.05 s, the paper's pressures.
+///   kPaper: the paper's protocol as far as known: 2e-5 /s to 20 % axial strain, full curves
+///           (peak and residual). One core: about 17 s per test.
+///   kFast:  for calibration: 8e-5 /s, stopped once the deviator has fallen below 70 % of the
+///           peak. Peaks, c and phi on the same specimens within 0.2 MPa and 0.05 deg of the
+///           slowest rate (1e-5 /s); about 4 s per test. The residual is that of the
+///           stopped curve (not the 20 % residual).
+enum class SuiteProfile { kPaper, kFast };
+/// "paper" or "fast".
+const char* to_string(SuiteProfile profile);
+/// The options of a profile (seeds {1}, jobs automatic).
+BiaxialSuiteOptions suite_profile(SuiteProfile profile);
+
 /// Mean, sample standard deviation (0 for one value), extremes and count of a quantity over
 /// the seeds; NaN fields when there are no values.
 struct SeedSpread {

@@ -212,3 +212,21 @@ TEST_CASE("demcal biaxial writes summary.json with the keys other tools read", "
                    "--no-figures 2> /dev/null") == 2);
   CHECK(run_demcal("biaxial '" + (dir / "missing.toml").string() + "' 2> /dev/null") == 2);
 }
+
+TEST_CASE("suite profiles: paper and fast settings as documented", "[suite]") {
+  using demcal::calibration::suite_profile;
+  using demcal::calibration::SuiteProfile;
+  const BiaxialSuiteOptions paper = suite_profile(SuiteProfile::kPaper);
+  CHECK(paper.test.strain_rate == 2e-5);
+  CHECK(paper.test.max_axial_strain == 0.2);
+  CHECK(paper.test.post_peak_stop_fraction == 0.0);
+  CHECK(paper.confining_pressures == std::vector<double>{10e6, 20e6, 40e6, 60e6, 80e6});
+  CHECK(paper.specimen.width == 4000.0);
+  CHECK(paper.specimen.height == 8000.0);
+  const BiaxialSuiteOptions fast = suite_profile(SuiteProfile::kFast);
+  CHECK(fast.test.strain_rate == 8e-5);
+  CHECK(fast.test.post_peak_stop_fraction == 0.7);
+  CHECK(fast.specimen.width == paper.specimen.width);
+  std::string why;
+  CHECK(fast.IsValid(&why));
+}
