@@ -69,13 +69,13 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--seed", a.seed, "First specimen seed (default 1)");
   cmd->add_option("--seeds", a.seeds, "Number of specimen seeds: seed, seed+1, ... (default 1)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--width", a.width, "Specimen width [m] (default 4000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--height", a.height, "Specimen height [m] (default 8000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--width", a.width, "Specimen width [m] (paper 4000, fast 5600)")->check(CLI::PositiveNumber);
+  cmd->add_option("--height", a.height, "Specimen height [m] (paper 8000, fast 11200)")->check(CLI::PositiveNumber);
   cmd->add_option("--compaction", a.compaction_mpa, "Specimen compaction stress [MPa] (default 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--profile", a.profile,
-                  "Test settings: paper (2e-5 /s to 20 % strain, full curves; default) or fast "
-                  "(8e-5 /s, stop at 70 % of the peak after the peak: for calibration)")
+                  "Settings: paper (4 km x 8 km, 2e-5 /s to 20 % strain, full curves; default) or fast "
+                  "(5.6 km x 11.2 km, 8e-5 /s, stop at 70 % of the peak after the peak: for calibration)")
       ->check(CLI::IsMember({"paper", "fast"}));
   cmd->add_option("--strain-rate", a.strain_rate, "Axial strain rate [1/s] (paper 2e-5, fast 8e-5)")
       ->check(CLI::PositiveNumber);
@@ -120,8 +120,8 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   for (double p : a.pressures_mpa) o.confining_pressures.push_back(p * 1e6);
   o.seeds.clear();
   for (int k = 0; k < a.seeds; ++k) o.seeds.push_back(a.seed + static_cast<uint64_t>(k));
-  o.specimen.width = a.width;
-  o.specimen.height = a.height;
+  if (!std::isnan(a.width)) o.specimen.width = a.width;
+  if (!std::isnan(a.height)) o.specimen.height = a.height;
   o.specimen.compaction_stress = a.compaction_mpa * 1e6;
   o.specimen.threads = a.threads;
   o.test.dt = a.dt;

@@ -32,8 +32,8 @@ struct BiaxialArguments {
   std::string material;
   std::string out;                    ///< empty = out/biaxial_<material name>
   std::vector<double> pressures_mpa = {10.0, 20.0, 40.0, 60.0, 80.0};  ///< the paper's
-  double width = 4000.0;              ///< specimen width [m]
-  double height = 8000.0;             ///< specimen height [m]
+  double width = std::nan("");       ///< specimen width [m]; NaN: the profile's
+  double height = std::nan("");      ///< specimen height [m]; NaN: the profile's
   uint64_t seed = 1;                  ///< first specimen seed
   int seeds = 1;                      ///< number of specimen seeds (seed, seed + 1, ...)
   double compaction_mpa = 2.0;        ///< specimen compaction stress [MPa]

@@ -65,6 +65,8 @@ const char* to_string(SuiteProfile profile) {
 BiaxialSuiteOptions suite_profile(SuiteProfile profile) {
   BiaxialSuiteOptions o;  // kPaper: the defaults of BiaxialOptions (2e-5 /s to 20 %)
   if (profile == SuiteProfile::kFast) {
+    o.specimen.width = 5600.0;
+    o.specimen.height = 11200.0;
     o.test.strain_rate = 8e-5;
     o.test.post_peak_stop_fraction = 0.7;
   }

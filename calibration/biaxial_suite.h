@@ -56,15 +56,17 @@ struct BiaxialSuiteOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// Named settings of the test (reports/biaxial/README.md, "Speed against error", for the
-/// measurements behind them). Both: 4 km x 8 km specimen (1670 particles of the paper's mix),
-/// dt = 0.05 s, the paper's pressures.
-///   kPaper: the paper's protocol as far as known: 2e-5 /s to 20 % axial strain, full curves
-///           (peak and residual). One core: about 17 s per test.
-///   kFast:  for calibration: 8e-5 /s, stopped once the deviator has fallen below 70 % of the
-///           peak. Peaks, c and phi on the same specimens within 0.2 MPa and 0.05 deg of the
-///           slowest rate (1e-5 /s); about 4 s per test. The residual is that of the
-///           stopped curve (not the 20 % residual).
+/// Named settings of the suite (reports/biaxial/README.md, "Speed against error", for the
+/// measurements behind them). Both: dt = 0.05 s, the paper's pressures, one seed.
+///   kPaper: the paper's protocol as far as known: 4 km x 8 km specimen (1670 particles of the
+///           paper's mix), 2e-5 /s to 20 % axial strain, full curves (peak and residual).
+///           One test: about 17 s on one core.
+///   kFast:  for calibration: 5.6 km x 11.2 km (about 3300 particles), 8e-5 /s, stopped once
+///           the deviator has fallen below 70 % of the peak. Numerics (rate, stop) within
+///           0.22 MPa and 0.1 deg of the slowest settings on the same specimens, and the
+///           smallest seed spread measured (c 0.17 MPa, phi 0.32 deg, four seeds); about 25 s
+///           of one core for the five pressures. The residual is that of the stopped curve,
+///           not the one at 20 % strain.
 enum class SuiteProfile { kPaper, kFast };
 /// "paper" or "fast".
 const char* to_string(SuiteProfile profile);

@@ -226,7 +226,8 @@ TEST_CASE("suite profiles: paper and fast settings as documented", "[suite]") {
   const BiaxialSuiteOptions fast = suite_profile(SuiteProfile::kFast);
   CHECK(fast.test.strain_rate == 8e-5);
   CHECK(fast.test.post_peak_stop_fraction == 0.7);
-  CHECK(fast.specimen.width == paper.specimen.width);
+  CHECK(fast.specimen.width == 5600.0);
+  CHECK(fast.specimen.height == 11200.0);
   std::string why;
   CHECK(fast.IsValid(&why));
 }
