@@ -69,6 +69,7 @@ ojson test_json(const SuiteTest& t) {
                {"loading_steps", s.loading_steps},
                {"dt_s", s.dt_s},
                {"dt_critical_s", s.dt_critical_s},
+               {"max_dt_ratio", s.max_dt_ratio},
                {"threads", s.threads},
                {"wall_time_s", s.total_time_s},
                {"particle_steps_per_second", s.particle_steps_per_second},

@@ -25,6 +25,9 @@
 //     (2.2e10 N). The fast run ends kServoFailed with a complete curve (worst window 2.1 %);
 //     at 2e-5 /s the same specimen is stopped at the 10 % abort limit. The 2 km x 4 km
 //     specimen converges ([slow]);
+//   - at 200 MPa the contacts stiffen during the loading until dt = 0.05 s exceeds
+//     max_dt_ratio x the critical step: the test stops (kUnstable, "time step too large");
+//     at dt = 0.025 s it converges ([slow]);
 //   - at 200 MPa the Hertz overlaps are large: the confinement shortens the box by 12.5 %,
 //     as a Hertz chain predicts (mean overlap about 0.26 radius; the disc area exceeds the
 //     box area). The run converges and does not flag it: the summary has no overlap field;
@@ -491,9 +494,20 @@ TEST_CASE("hard cases: 0.1 and 200 MPa on a 2 km x 4 km specimen at the prototyp
   REQUIRE(low.summary.termination == BiaxialSummary::kConverged);
   check_sane(low, o);
   o.confining_pressure = 200e6;
+  // At the paper's dt = 0.05 s the contacts at 200 MPa stiffen past max_dt_ratio during the
+  // loading (peaks 4 % off against dt = 0.025 s on the default specimen): the test must stop
+  // and say so, then run at a smaller dt.
+  const BiaxialResult too_coarse = run_biaxial_test(m, s, o);
+  INFO(too_coarse.summary.BriefReport());
+  CHECK(too_coarse.summary.termination == BiaxialSummary::kUnstable);
+  CHECK(contains(too_coarse.summary.message, "time step too large"));
+  CHECK(too_coarse.summary.max_dt_ratio > o.max_dt_ratio);
+  check_sane(too_coarse, o);
+  o.dt = 0.025;
   const BiaxialResult high = run_biaxial_test(m, s, o);
   INFO(high.summary.BriefReport());
   REQUIRE(high.summary.termination == BiaxialSummary::kConverged);
+  CHECK(high.summary.max_dt_ratio < 1.0);
   check_sane(high, o);
   // Brittle at 0.1 MPa (a peak, then softening), ductile at 200 MPa (a later, higher peak).
   CHECK(low.peak_deviator > 10e6);

@@ -126,6 +126,7 @@ bool BiaxialOptions::IsValid(std::string* error) const {
   if (!(max_axial_strain > 0.0 && max_axial_strain < 1.0)) return fail("max_axial_strain must be in (0, 1)");
   if (!(post_peak_stop_fraction >= 0.0 && post_peak_stop_fraction < 1.0))
     return fail("post_peak_stop_fraction must be in [0, 1) (0 = off)");
+  if (!(max_dt_ratio > 0.0)) return fail("max_dt_ratio must be > 0");
   if (!(post_peak_min_strain >= 0.0 && post_peak_min_strain < 1.0))
     return fail("post_peak_min_strain must be in [0, 1)");
   if (output_every < 1) return fail("output_every must be >= 1 [steps]");
@@ -303,6 +304,12 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     // 4. Loading.
     const auto t_load = Clock::now();
     sum.dt_critical_s = world.critical_time_step();
+    sum.max_dt_ratio = dt / sum.dt_critical_s;
+    if (sum.max_dt_ratio > o.max_dt_ratio)
+      return finish(BiaxialSummary::kUnstable,
+                    format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at the "
+                           "start of the loading (limit max_dt_ratio = %.3g); use a smaller dt",
+                           dt, sum.max_dt_ratio, sum.dt_critical_s, o.max_dt_ratio));
     const BoxGeometry b0 = box_of(world);
     r.start_box = b0;
     const double platen_speed = 0.5 * o.strain_rate * b0.height();
@@ -436,7 +443,20 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
         break;
       }
       servo.update(world, lateral, target, t, dt);
-      if (step % kDtUpdateEvery == 0) update_dt(servo);
+      if (step % kDtUpdateEvery == 0) {
+        update_dt(servo);
+        // The contacts stiffen as sigma_1 grows: the critical step falls during the loading.
+        const double ratio = dt / world.critical_time_step();
+        sum.max_dt_ratio = std::max(sum.max_dt_ratio, ratio);
+        if (ratio > o.max_dt_ratio) {
+          end = BiaxialSummary::kUnstable;
+          end_message = format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at "
+                               "axial strain %.4g (limit max_dt_ratio = %.3g; beyond it the peaks are "
+                               "wrong without any visible instability); use a smaller dt",
+                               dt, ratio, world.critical_time_step(), now.axial_strain, o.max_dt_ratio);
+          break;
+        }
+      }
     }
     sum.loading_time_s = seconds_since(t_load);
     sum.bonds_broken_tension = broken_t;

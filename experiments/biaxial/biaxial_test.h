@@ -90,6 +90,13 @@ struct BiaxialOptions {
   int averaging_steps = 100;
   double dt = 0.05;                    ///< [s] (the paper's); 0 = dt_safety x critical
   double dt_safety = 0.0;              ///< [-] with dt = 0: dt re-evaluated every 1000 steps
+  /// Largest dt / World::critical_time_step() allowed during the loading (checked at its start
+  /// and every 1000 steps; beyond it the test ends kUnstable) [-]. Default 1.3, measured
+  /// (reports/biaxial/README.md): on the paper's material dt = 0.075 s at ratios of 1.5-1.6
+  /// gave peaks 7-30 % low while every test looked converged; up to 1.27 the peaks matched
+  /// those at dt = 0.025 s within 1 %. The estimate is conservative, so ratios above 1 are
+  /// stable; the paper's dt = 0.05 s stays below 1.3 up to 200 MPa at the start of loading.
+  double max_dt_ratio = 1.3;
   /// OpenMP threads; 0 = the OpenMP default. Default 1: a specimen of a few thousand
   /// particles runs no faster on two threads (measured), so a calibration gains more from
   /// running tests side by side, one thread each.
@@ -150,6 +157,7 @@ struct BiaxialSummary {
   int64_t loading_steps = 0;
   double dt_s = 0.0;
   double dt_critical_s = 0.0;          ///< World::critical_time_step() at the start of loading
+  double max_dt_ratio = 0.0;           ///< largest dt / critical step seen during the loading [-]
   double thickness_m = 0.0;            ///< stress thickness t
   double setup_time_s = 0.0;           ///< World, bonds
   double confinement_time_s = 0.0;
