@@ -223,28 +223,43 @@ def main():
     with open(md_path, "w") as f:
         f.write("\n".join(md) + "\n")
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    for ax, key, paired, label, tol in ((axes[0], "err_c_ref_MPa", "err_c_w4000_MPa", "|c - c_ref| [MPa]", 0.3),
-                                        (axes[1], "err_phi_ref_deg", "err_phi_w4000_deg",
-                                         "|phi - phi_ref| [deg]", 0.3)):
-        for r in rows:
-            for k, marker, colour in ((key, "o", "C0"), (paired, "s", "C1")):
-                v = r[k]
-                if isinstance(v, float) and math.isfinite(v):
-                    ax.plot(r["suite_time_quiet_s"], max(v, 1e-3), marker, color=colour)
-                    ax.annotate(r["setting"], (r["suite_time_quiet_s"], max(v, 1e-3)), fontsize=6,
-                                xytext=(3, 2), textcoords="offset points")
-        ax.axhline(tol, color="grey", ls="--", lw=0.8)
+    # Figure: one point per setting (full runs and the stop at the smallest emulated
+    # fraction), error against the slowest setting of the same size where there is one (the
+    # same specimens: numerics only), else against the reference (specimen size and seed too).
+    plot_stop = min(args.stop) if args.stop else None
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
+    for ax, (kc, kw, label) in zip(axes, (("err_c_ref_MPa", "err_c_w4000_MPa", "error of c [MPa]"),
+                                          ("err_phi_ref_deg", "err_phi_w4000_deg", "error of phi [deg]"))):
+        for s_, r in zip(sorted(settings, key=lambda s: (s.width, -s.rate, s.dt, s.stop or 0)), rows):
+            if s_.stop not in (None, plot_stop):
+                continue
+            same_size = s_.width == 4000
+            v = r[kw] if same_size else r[kc]
+            if not (isinstance(v, float) and math.isfinite(v)):
+                continue
+            colour = {2000: "C2", 2800: "C3", 4000: "C0", 5600: "C1"}.get(int(s_.width), "C7")
+            marker = "^" if s_.dt != 0.05 else ("s" if s_.rate != 2e-5 else "o")
+            face = "none" if s_.stop else colour
+            ax.plot(r["suite_time_quiet_s"], max(v, 1e-3), marker, color=colour, mfc=face, ms=6)
+            short = s_.name.replace("_dt0.05", "").replace("W", "")
+            ax.annotate(short, (r["suite_time_quiet_s"], max(v, 1e-3)), fontsize=5.5, xytext=(3, 2),
+                        textcoords="offset points")
+        ax.axhline(0.3, color="grey", ls="--", lw=0.8)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(f"one five-pressure suite on one core [s] (particle-steps / {args.psps:.3g})")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, which="both")
-    axes[0].plot([], [], "o", color="C0", label=f"vs reference {args.reference}")
-    axes[0].plot([], [], "s", color="C1", label="vs W4000 at the slowest rate (same specimens)")
-    axes[0].legend(fontsize=7)
-    fig.suptitle("Biaxial suite (paper material, 10-80 MPa): cost against error of c and phi; "
-                 "dashed: 0.3 MPa / 0.3 deg", fontsize=9)
+    handles = [plt.Line2D([], [], ls="", marker="o", color=c, label=f"width {w} m")
+               for w, c in ((2000, "C2"), (2800, "C3"), (4000, "C0"), (5600, "C1"))]
+    handles += [plt.Line2D([], [], ls="", marker="s", color="k", label="rate varied"),
+                plt.Line2D([], [], ls="", marker="^", color="k", label="dt varied"),
+                plt.Line2D([], [], ls="", marker="o", color="k", mfc="none",
+                           label=f"post-peak stop {plot_stop:g}" if plot_stop else "stopped")]
+    axes[0].legend(handles=handles, fontsize=7)
+    fig.suptitle("Biaxial suite, paper material, 10-80 MPa: cost against error (4 km wide: against 1e-5 /s on "
+                 f"the same specimens; others: against {args.reference}, specimen and seed included). "
+                 "Dashed: 0.3", fontsize=8)
     fig.tight_layout()
     png_path = os.path.join(args.outdir, "speed_vs_error.png")
     fig.savefig(png_path, dpi=130)
