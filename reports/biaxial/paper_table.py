@@ -93,9 +93,13 @@ def main():
         return 2
     pc, pphi, pa, pb = fit(p3, [s + q for s, q in zip(p3, pq)])
     seeds = sorted({t["seed"] for t in tests})
-    md = [f"Ours: `demcal biaxial data/materials/li2022.toml --seeds {len(seeds)}` (defaults: "
-          f"{max(t['particles'] for t in tests)} particles, 4 km x 8 km, "
-          f"{summary['options']['test']['strain_rate_per_s']:g} /s, t = {summary['thickness_m']:g} m), "
+    opt, spec = summary["options"]["test"], summary["options"]["specimen"]
+    md = [f"Ours: `demcal biaxial` of {summary['material_file']} ({max(t['particles'] for t in tests)} "
+          f"particles, {spec['width_m'] / 1000:g} km x {spec['height_m'] / 1000:g} km, compaction "
+          f"{spec['compaction_stress_Pa'] * 1e-6:g} MPa, {opt['strain_rate_per_s']:g} /s to "
+          f"{100 * opt['max_axial_strain']:g} %, bonds "
+          f"{'at sigma_3' if opt['bond_after_confinement'] else 'at the compaction stress'}, wall friction "
+          f"{opt['wall_friction']:g}, t = {summary['thickness_m']:g} m), "
           f"mean (std) over seeds {', '.join(map(str, seeds))}.", "",
           "| sigma_3 [MPa] | paper peak q [MPa] | ours peak q [MPa] | ours - paper | "
           "paper eps_a at peak | ours eps_a at peak |", "|---|---|---|---|---|---|"]
