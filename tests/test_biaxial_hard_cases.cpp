@@ -40,6 +40,7 @@
 #include <catch2/catch.hpp>
 
 #include "experiments/biaxial/biaxial_test.h"
+#include "biaxial_support.h"
 #include "experiments/biaxial/material_file.h"
 #include "solver/hertz_mindlin.h"
 
@@ -53,11 +54,9 @@ using demcal::biaxial::run_biaxial_test;
 using demcal::biaxial::Specimen;
 using demcal::biaxial::SpecimenOptions;
 
-namespace {
+using demcal::testing::paper_material;
 
-DemMaterial paper_material() {
-  return demcal::biaxial::read_material_file(DEMCAL_SOURCE_DIR "/data/materials/li2022.toml");
-}
+namespace {
 
 // The paper's material with bonds that break at the first shear increment (see the file
 // comment; a zero strength does the same at the first step, in tension).

@@ -18,7 +18,7 @@
 #include <catch2/catch.hpp>
 
 #include "calibration/biaxial_suite.h"
-#include "experiments/biaxial/material_file.h"
+#include "biaxial_support.h"
 
 using demcal::calibration::BiaxialSuiteOptions;
 using demcal::calibration::BiaxialSuiteResult;
@@ -41,7 +41,7 @@ BiaxialSuiteOptions reduced_paper_suite(double strain_rate) {
 }  // namespace
 
 TEST_CASE("the paper's material at the paper's five pressures, reduced size", "[biaxial][paper][slow]") {
-  const auto material = demcal::biaxial::read_material_file(DEMCAL_SOURCE_DIR "/data/materials/li2022.toml");
+  const auto material = demcal::testing::paper_material();
   const BiaxialSuiteResult fast = run_biaxial_suite(material, reduced_paper_suite(8e-5));
   INFO(fast.message);
   REQUIRE(fast.ok());

@@ -11,6 +11,7 @@
 
 #include "calibration/biaxial_suite.h"
 #include "calibration/suite_report.h"
+#include "biaxial_support.h"
 #include "experiments/biaxial/material_file.h"
 #include "test_scene_support.h"
 
@@ -23,11 +24,9 @@ using demcal::calibration::run_biaxial_suite;
 using demcal::calibration::seed_spread;
 using demcal::calibration::SuiteTest;
 
-namespace {
+using demcal::testing::paper_material;
 
-DemMaterial paper_material() {
-  return demcal::biaxial::read_material_file(DEMCAL_SOURCE_DIR "/data/materials/li2022.toml");
-}
+namespace {
 
 // 1 km x 2 km specimens (about 100 particles), fast loading to 6 % strain: seconds, not a
 // measurement of the material.

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "experiments/biaxial/biaxial_test.h"
+#include "biaxial_support.h"
 #include "experiments/biaxial/material_file.h"
 
 using demcal::biaxial::BiaxialOptions;
@@ -20,11 +21,9 @@ using demcal::biaxial::run_biaxial_test;
 using demcal::biaxial::Specimen;
 using demcal::biaxial::SpecimenOptions;
 
-namespace {
+using demcal::testing::paper_material;
 
-DemMaterial paper_material() {
-  return demcal::biaxial::read_material_file(DEMCAL_SOURCE_DIR "/data/materials/li2022.toml");
-}
+namespace {
 
 // 1 km x 2 km, 104 particles, built once.
 const Specimen& small_specimen() {
