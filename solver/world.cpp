@@ -72,10 +72,14 @@ bool WorldOptions::IsValid(std::string* error) const {
   return true;
 }
 
-// Scratch of one thread during rebuild(): the rows of a contiguous block of particles.
+// Scratch of one block of particles during rebuild(): the block's part of the bounding box,
+// and its rows (pair partners, wall contacts) until they are concatenated in block order.
 struct World::RowBuffer {
+  Vec2 lo, hi;          // bounding box of the block's active particles [m]
+  double r_max = 0.0;   // largest radius among them [m]
   std::vector<int32_t> count, j, bond, wcount, wall;
   std::vector<int32_t> candidates;
+  int32_t pair_begin = 0, wall_begin = 0;  // the block's first pair and wall contact
 };
 
 World::World(WorldSetup setup)
@@ -290,21 +294,61 @@ void World::set_time_step(double dt) {
 // Neighbour list
 // ----------------------------------------------------------------------------------------
 
+// How rebuild() runs in parallel and why its result does not depend on the thread count.
+// The particles are cut into fixed blocks of kRebuildBlock consecutive internal indices (the
+// cut depends on the particle count only). Each block computes its part of every result on
+// its own, and partial results are combined in block order; loops over single particles only
+// decide which thread computes an entry, never its value. Integer prefix sums and min/max are
+// exact, so each combination gives the bits a serial loop gives. Two counting sorts stay
+// serial (particles by cell, pairs by second particle; together about 7% of the rebuild's
+// work): each runs as a task beside a parallel loop that does not need its result, so at two
+// threads it costs little time of its own. (At many threads they become the critical path;
+// a two-level bucket sort would then be the next step.)
 void World::rebuild() {
   const int n = num_particles();
-  // Cell grid over the bounding box of the active particles; cells at least one cut-off wide.
+  constexpr int kRebuildBlock = 512;
+  const int nblocks = (n + kRebuildBlock - 1) / kRebuildBlock;
+  std::vector<int32_t> block_lo(nblocks + 1);
+  for (int t = 0; t <= nblocks; ++t) block_lo[t] = std::min(n, t * kRebuildBlock);
+  if (static_cast<int>(row_buffers_.size()) < nblocks) row_buffers_.resize(nblocks);
+  constexpr double kBig = std::numeric_limits<double>::max();
+
+  // Bounding box and largest radius of the active particles, per block, then over the blocks
+  // in block order. std::min and std::max return their first argument on a tie, so both the
+  // serial loop and this two-level one keep the first extreme in particle order: the same
+  // bits, down to the sign of a zero. The same pass records the positions of this build.
+  pos_at_build_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int t = 0; t < nblocks; ++t) {
+    RowBuffer& rb = row_buffers_[t];
+    double r_max = 0.0;
+    Vec2 lo{kBig, kBig}, hi{-kBig, -kBig};
+    for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
+      pos_at_build_[i] = pos_[i];
+      if (!active_[i]) continue;
+      r_max = std::max(r_max, radius_[i]);
+      lo.x = std::min(lo.x, pos_[i].x);
+      lo.y = std::min(lo.y, pos_[i].y);
+      hi.x = std::max(hi.x, pos_[i].x);
+      hi.y = std::max(hi.y, pos_[i].y);
+    }
+    rb.r_max = r_max;
+    rb.lo = lo;
+    rb.hi = hi;
+  }
   double r_max = 0.0;
-  Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-  Vec2 hi{-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()};
-  for (int i = 0; i < n; ++i) {
-    if (!active_[i]) continue;
-    r_max = std::max(r_max, radius_[i]);
-    lo.x = std::min(lo.x, pos_[i].x);
-    lo.y = std::min(lo.y, pos_[i].y);
-    hi.x = std::max(hi.x, pos_[i].x);
-    hi.y = std::max(hi.y, pos_[i].y);
+  Vec2 lo{kBig, kBig}, hi{-kBig, -kBig};
+  for (int t = 0; t < nblocks; ++t) {
+    const RowBuffer& rb = row_buffers_[t];
+    r_max = std::max(r_max, rb.r_max);
+    lo.x = std::min(lo.x, rb.lo.x);
+    lo.y = std::min(lo.y, rb.lo.y);
+    hi.x = std::max(hi.x, rb.hi.x);
+    hi.y = std::max(hi.y, rb.hi.y);
   }
   if (num_active_ == 0) lo = hi = Vec2{};
+
+  // Cell grid over that box; cells at least one cut-off wide.
   const double width = hi.x - lo.x, height = hi.y - lo.y;
   cell_ = 2.0 * r_max + skin_;
   // Keep the grid to a few cells per particle even when particles are far apart.
@@ -316,28 +360,7 @@ void World::rebuild() {
   // Cell widths >= cell_ (a zero extent gives one cell).
   const double cwx = width > 0.0 ? width / ncx_ : 1.0, cwy = height > 0.0 ? height / ncy_ : 1.0;
   const int ncell = ncx_ * ncy_;
-  cell_start_.assign(ncell + 1, 0);
   particle_cell_.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!active_[i]) {
-      particle_cell_[i] = -1;
-      continue;
-    }
-    int cx = static_cast<int>((pos_[i].x - lo.x) / cwx);
-    int cy = static_cast<int>((pos_[i].y - lo.y) / cwy);
-    cx = std::clamp(cx, 0, ncx_ - 1);
-    cy = std::clamp(cy, 0, ncy_ - 1);
-    particle_cell_[i] = cy * ncx_ + cx;
-    ++cell_start_[particle_cell_[i] + 1];
-  }
-  for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(cell_start_[ncell]);
-  {
-    std::vector<int32_t>& fill = fill_scratch_;
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (int i = 0; i < n; ++i)
-      if (particle_cell_[i] >= 0) cell_items_[fill[particle_cell_[i]]++] = i;
-  }
 
   // Old lists, for the history transfer.
   // The current lists become the old ones (swapped, so that both keep their capacity and a
@@ -357,40 +380,104 @@ void World::rebuild() {
   const bool have_old = old_row.size() == static_cast<std::size_t>(n) + 1;
   const bool have_old_w = old_wrow.size() == static_cast<std::size_t>(n) + 1;
 
-  // Intact bonds per particle (as the lower index), sorted by partner.
   const bool with_bonds = !bonds_.empty();
-  std::vector<int32_t> brow, bidx;
-  if (with_bonds) {
-    brow.assign(n + 1, 0);
-    for (const Bond& b : bonds_)
-      if (b.intact) ++brow[b.i + 1];
-    for (int i = 0; i < n; ++i) brow[i + 1] += brow[i];
-    bidx.resize(brow[n]);
-    std::vector<int32_t> fill(brow.begin(), brow.end() - 1);
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-      if (bonds_[k].intact) bidx[fill[bonds_[k].i]++] = static_cast<int32_t>(k);
-    // bonds_ is created in (i, j) order, so each row is sorted by partner.
+  std::vector<int32_t> brow, bidx;  // intact bonds per particle (as the lower index)
+
+  // A particle is a wall's candidate when it is within r + wall_skin_ of the wall's segment,
+  // so one outside the segment's bounding box grown by 2 (r_max + wall_skin_) cannot be: that
+  // cheap test skips the exact one for most particles. (The factor 2 leaves ample room for
+  // rounding; the box only saves work and never decides.)
+  const int nw = static_cast<int>(walls_.size());
+  std::vector<Box> wall_box(nw);
+  {
+    const double margin = 2.0 * (r_max + wall_skin_);
+    for (int w = 0; w < nw; ++w) {
+      const Vec2& a = walls_[w].p1;
+      const Vec2& b = walls_[w].p2;
+      wall_box[w].lo = Vec2{std::min(a.x, b.x) - margin, std::min(a.y, b.y) - margin};
+      wall_box[w].hi = Vec2{std::max(a.x, b.x) + margin, std::max(a.y, b.y) + margin};
+    }
   }
 
-  const int nw = static_cast<int>(walls_.size());
-  // Rows are built in fixed blocks of kRebuildBlock particles (independent of the thread
-  // count), scheduled dynamically for load balance, then concatenated in block order.
-  constexpr int kRebuildBlock = 512;
-  const int nblocks = (n + kRebuildBlock - 1) / kRebuildBlock;
-  std::vector<int32_t> block_lo(nblocks + 1);
-  for (int t = 0; t <= nblocks; ++t) block_lo[t] = std::min(n, t * kRebuildBlock);
-  if (static_cast<int>(row_buffers_.size()) < nblocks) row_buffers_.resize(nblocks);
+#pragma omp parallel num_threads(threads_)
+  {
+    // The cell of each particle (-1 for an inactive one).
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      if (!active_[i]) {
+        particle_cell_[i] = -1;
+        continue;
+      }
+      int cx = static_cast<int>((pos_[i].x - lo.x) / cwx);
+      int cy = static_cast<int>((pos_[i].y - lo.y) / cwy);
+      cx = std::clamp(cx, 0, ncx_ - 1);
+      cy = std::clamp(cy, 0, ncy_ - 1);
+      particle_cell_[i] = cy * ncx_ + cx;
+    }
+    // (Implicit barrier: the binning needs every particle's cell.)
 
+    // Serial task: the particles of each cell in increasing index (a counting sort).
+#pragma omp single nowait
+    {
+      cell_start_.assign(ncell + 1, 0);
+      for (int i = 0; i < n; ++i)
+        if (particle_cell_[i] >= 0) ++cell_start_[particle_cell_[i] + 1];
+      for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+      cell_items_.resize(cell_start_[ncell]);
+      std::vector<int32_t>& fill = fill_scratch_;
+      fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+      for (int i = 0; i < n; ++i)
+        if (particle_cell_[i] >= 0) cell_items_[fill[particle_cell_[i]]++] = i;
+    }
+
+    // Serial task: intact bonds per particle (as the lower index), sorted by partner.
+#pragma omp single nowait
+    if (with_bonds) {
+      brow.assign(n + 1, 0);
+      for (const Bond& b : bonds_)
+        if (b.intact) ++brow[b.i + 1];
+      for (int i = 0; i < n; ++i) brow[i + 1] += brow[i];
+      bidx.resize(brow[n]);
+      std::vector<int32_t> fill(brow.begin(), brow.end() - 1);
+      for (std::size_t k = 0; k < bonds_.size(); ++k)
+        if (bonds_[k].intact) bidx[fill[bonds_[k].i]++] = static_cast<int32_t>(k);
+      // bonds_ is created in (i, j) order, so each row is sorted by partner.
+    }
+
+    // Meanwhile, on the other threads: the wall candidates of each block, in wall order.
+#pragma omp for schedule(dynamic, 1)
+    for (int t = 0; t < nblocks; ++t) {
+      RowBuffer& rb = row_buffers_[t];
+      const int first = block_lo[t], end = block_lo[t + 1];
+      rb.wcount.assign(end - first, 0);
+      rb.wall.clear();
+      for (int i = first; i < end; ++i) {
+        if (!active_[i]) continue;
+        const Vec2 xi = pos_[i];
+        const double cut = radius_[i] + wall_skin_;
+        for (int w = 0; w < nw; ++w) {
+          if (!wall_box[w].contains(xi)) continue;
+          const Vec2 q = closest_point_on_segment(walls_[w].p1, walls_[w].p2, xi);
+          const Vec2 d = xi - q;
+          if (dot(d, d) < cut * cut) {
+            rb.wall.push_back(w);
+            ++rb.wcount[i - first];
+          }
+        }
+      }
+    }
+  }
+
+  // Pair rows of each block: partners j > i within the cut-off (or bonded), sorted by j.
+  // Dynamic schedule over the fixed blocks for load balance.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
   for (int t = 0; t < nblocks; ++t) {
     RowBuffer& rb = row_buffers_[t];
-    const int lo = block_lo[t], hi = block_lo[t + 1];
-    rb.count.assign(hi - lo, 0);
-    rb.wcount.assign(hi - lo, 0);
+    const int first = block_lo[t], end = block_lo[t + 1];
+    rb.count.assign(end - first, 0);
     rb.j.clear();
     rb.bond.clear();
-    rb.wall.clear();
-    for (int i = lo; i < hi; ++i) {
+    for (int i = first; i < end; ++i) {
       if (!active_[i]) continue;
       const Vec2 xi = pos_[i];
       const double ri = radius_[i];
@@ -398,17 +485,19 @@ void World::rebuild() {
       cand.clear();
       const int c = particle_cell_[i];
       const int cx = c % ncx_, cy = c / ncx_;
-      for (int yy = std::max(0, cy - 1); yy <= std::min(ncy_ - 1, cy + 1); ++yy)
-        for (int xx = std::max(0, cx - 1); xx <= std::min(ncx_ - 1, cx + 1); ++xx) {
-          const int cc = yy * ncx_ + xx;
-          for (int k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
-            const int j = cell_items_[k];
-            if (j <= i) continue;
-            const double cut = ri + radius_[j] + skin_;
-            const Vec2 d = pos_[j] - xi;
-            if (dot(d, d) < cut * cut) cand.push_back(j);
-          }
+      // Cells cx - 1 .. cx + 1 of a grid row are consecutive in cell_items_: one range a row.
+      const int x0 = std::max(0, cx - 1), x1 = std::min(ncx_ - 1, cx + 1);
+      const int y0 = std::max(0, cy - 1), y1 = std::min(ncy_ - 1, cy + 1);
+      for (int yy = y0; yy <= y1; ++yy) {
+        const int kend = cell_start_[yy * ncx_ + x1 + 1];
+        for (int k = cell_start_[yy * ncx_ + x0]; k < kend; ++k) {
+          const int j = cell_items_[k];
+          if (j <= i) continue;
+          const double cut = ri + radius_[j] + skin_;
+          const Vec2 d = pos_[j] - xi;
+          if (dot(d, d) < cut * cut) cand.push_back(j);
         }
+      }
       std::sort(cand.begin(), cand.end());
       // Merge with intact bonded partners (which stay listed however far apart).
       const std::size_t start = rb.j.size();
@@ -429,30 +518,24 @@ void World::rebuild() {
           ++ck;
         }
       }
-      rb.count[i - lo] = static_cast<int32_t>(rb.j.size() - start);
-      for (int w = 0; w < nw; ++w) {
-        const Vec2 q = closest_point_on_segment(walls_[w].p1, walls_[w].p2, xi);
-        const Vec2 d = xi - q;
-        const double cut = ri + wall_skin_;
-        if (dot(d, d) < cut * cut) {
-          rb.wall.push_back(w);
-          ++rb.wcount[i - lo];
-        }
-      }
+      rb.count[i - first] = static_cast<int32_t>(rb.j.size() - start);
     }
   }
 
-  // Concatenate the blocks in order (the result does not depend on the thread count).
-  row_start_.assign(n + 1, 0);
-  wrow_start_.assign(n + 1, 0);
+  // The blocks' rows are concatenated in block order: a block's first pair (wall contact) is
+  // the number of pairs (wall contacts) of the blocks before it.
+  int32_t np = 0, nwc = 0;
   for (int t = 0; t < nblocks; ++t) {
-    const RowBuffer& rb = row_buffers_[t];
-    for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
-      row_start_[i + 1] = row_start_[i] + rb.count[i - block_lo[t]];
-      wrow_start_[i + 1] = wrow_start_[i] + rb.wcount[i - block_lo[t]];
-    }
+    RowBuffer& rb = row_buffers_[t];
+    rb.pair_begin = np;
+    rb.wall_begin = nwc;
+    np += static_cast<int32_t>(rb.j.size());
+    nwc += static_cast<int32_t>(rb.wall.size());
   }
-  const int np = row_start_[n], nwc = wrow_start_[n];
+  // Every entry is written below (resize only value-initialises what a list grows by).
+  row_start_.resize(n + 1);
+  wrow_start_.resize(n + 1);
+  row_start_[0] = wrow_start_[0] = 0;
   pair_j_.resize(np);
   pair_bond_.resize(np);
   pair_sum_r_.resize(np);
@@ -460,63 +543,81 @@ void World::rebuild() {
   pair_ks_.resize(np);
   pair_mu_.resize(np);
   pair_damp_.resize(any_dashpot_ ? np : 0);
-  pair_shear_.assign(np, 0.0);
-  pair_force_.assign(np, PairForce{0.0, 0.0, 0.0});
+  pair_shear_.resize(np);
+  pair_force_.resize(np);
   wc_wall_.resize(nwc);
-  wc_shear_.assign(nwc, 0.0);
-  wc_force_.assign(nwc, Vec2{});
+  wc_shear_.resize(nwc);
+  wc_force_.resize(nwc);
+  tpair_.resize(np);
 
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-  for (int t = 0; t < nblocks; ++t) {
-    const RowBuffer& rb = row_buffers_[t];
-    std::size_t k = 0, kw = 0;
-    for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
-      const double ri = radius_[i];
-      int oq = have_old ? old_row[i] : 0;
-      const int oend = have_old ? old_row[i + 1] : 0;
-      for (int p = row_start_[i]; p < row_start_[i + 1]; ++p, ++k) {
-        const int j = rb.j[k];
-        pair_j_[p] = j;
-        pair_bond_[p] = rb.bond[k];
-        const double rj = radius_[j];
-        const PairConstants& pc = materials_.pair(material_[i], material_[j]);
-        pair_sum_r_[p] = ri + rj;
-        pair_mu_[p] = pc.friction;
-        double sq = 1.0;
-        if (law_ == ContactLaw::kHertzMindlin) sq = std::sqrt(hertz::brief_radius(ri, rj));
-        pair_kn_[p] = pc.normal_constant * sq;
-        pair_ks_[p] = pc.shear_constant * sq;
-        if (any_dashpot_) {
-          const double m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
-          const double sn = law_ == ContactLaw::kHertzMindlin ? 1.5 * pair_kn_[p] : pair_kn_[p];
-          pair_damp_[p] = pc.dashpot * std::sqrt(sn * m_eff);
+#pragma omp parallel num_threads(threads_)
+  {
+    // Serial task: the transposed index (for particle j, the pairs (i, j) in increasing i), a
+    // counting sort of the pairs by j in pair order. It reads the block buffers, not pair_j_,
+    // which the loop below writes at the same time.
+#pragma omp single nowait
+    {
+      trow_start_.assign(n + 1, 0);
+      for (int t = 0; t < nblocks; ++t)
+        for (const int32_t j : row_buffers_[t].j) ++trow_start_[j + 1];
+      for (int i = 0; i < n; ++i) trow_start_[i + 1] += trow_start_[i];
+      std::vector<int32_t>& fill = fill_scratch_;
+      fill.assign(trow_start_.begin(), trow_start_.end() - 1);
+      int32_t p = 0;
+      for (int t = 0; t < nblocks; ++t)
+        for (const int32_t j : row_buffers_[t].j) tpair_[fill[j]++] = p++;
+    }
+
+    // Meanwhile, on the other threads: the rows, their pair constants, and the contact history
+    // carried over from the old lists. Stored forces start at zero: the next step's pass 1
+    // overwrites them, but contacts() may read them before (after the constructor,
+    // critical_time_step() or load_state()).
+#pragma omp for schedule(dynamic, 1)
+    for (int t = 0; t < nblocks; ++t) {
+      const RowBuffer& rb = row_buffers_[t];
+      int p = rb.pair_begin, c = rb.wall_begin;
+      for (int i = block_lo[t]; i < block_lo[t + 1]; ++i) {
+        const int pend = p + rb.count[i - block_lo[t]];
+        const int cend = c + rb.wcount[i - block_lo[t]];
+        row_start_[i + 1] = pend;
+        wrow_start_[i + 1] = cend;
+        const double ri = radius_[i];
+        int oq = have_old ? old_row[i] : 0;
+        const int oend = have_old ? old_row[i + 1] : 0;
+        for (; p < pend; ++p) {
+          const int j = rb.j[p - rb.pair_begin];
+          pair_j_[p] = j;
+          pair_bond_[p] = rb.bond[p - rb.pair_begin];
+          const double rj = radius_[j];
+          const PairConstants& pc = materials_.pair(material_[i], material_[j]);
+          pair_sum_r_[p] = ri + rj;
+          pair_mu_[p] = pc.friction;
+          double sq = 1.0;
+          if (law_ == ContactLaw::kHertzMindlin) sq = std::sqrt(hertz::brief_radius(ri, rj));
+          pair_kn_[p] = pc.normal_constant * sq;
+          pair_ks_[p] = pc.shear_constant * sq;
+          if (any_dashpot_) {
+            const double m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
+            const double sn = law_ == ContactLaw::kHertzMindlin ? 1.5 * pair_kn_[p] : pair_kn_[p];
+            pair_damp_[p] = pc.dashpot * std::sqrt(sn * m_eff);
+          }
+          pair_force_[p] = PairForce{0.0, 0.0, 0.0};
+          while (oq < oend && old_j[oq] < j) ++oq;
+          pair_shear_[p] = oq < oend && old_j[oq] == j ? old_shear[oq] : 0.0;
         }
-        while (oq < oend && old_j[oq] < j) ++oq;
-        if (oq < oend && old_j[oq] == j) pair_shear_[p] = old_shear[oq];
-      }
-      int ow = have_old_w ? old_wrow[i] : 0;
-      const int owend = have_old_w ? old_wrow[i + 1] : 0;
-      for (int c = wrow_start_[i]; c < wrow_start_[i + 1]; ++c, ++kw) {
-        const int w = rb.wall[kw];
-        wc_wall_[c] = w;
-        while (ow < owend && old_wall[ow] < w) ++ow;
-        if (ow < owend && old_wall[ow] == w) wc_shear_[c] = old_wshear[ow];
+        int ow = have_old_w ? old_wrow[i] : 0;
+        const int owend = have_old_w ? old_wrow[i + 1] : 0;
+        for (; c < cend; ++c) {
+          const int w = rb.wall[c - rb.wall_begin];
+          wc_wall_[c] = w;
+          wc_force_[c] = Vec2{};
+          while (ow < owend && old_wall[ow] < w) ++ow;
+          wc_shear_[c] = ow < owend && old_wall[ow] == w ? old_wshear[ow] : 0.0;
+        }
       }
     }
   }
 
-  // Transposed index: for particle j, the pairs (i, j) in increasing i.
-  trow_start_.assign(n + 1, 0);
-  for (int p = 0; p < np; ++p) ++trow_start_[pair_j_[p] + 1];
-  for (int i = 0; i < n; ++i) trow_start_[i + 1] += trow_start_[i];
-  tpair_.resize(np);
-  {
-    std::vector<int32_t>& fill = fill_scratch_;
-    fill.assign(trow_start_.begin(), trow_start_.end() - 1);
-    for (int i = 0; i < n; ++i)
-      for (int p = row_start_[i]; p < row_start_[i + 1]; ++p) tpair_[fill[pair_j_[p]]++] = p;
-  }
-  pos_at_build_ = pos_;
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_disp_at_build_[w] = walls_[w].displacement;
   need_rebuild_ = false;
   ++rebuilds_;

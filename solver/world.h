@@ -13,11 +13,14 @@
 // prescribed velocities for fixed degrees of freedom; line walls with prescribed velocity.
 //
 // Performance and determinism: a half pair list (i < j) in CSR form built from a cell grid
-// with a skin and rebuilt when a particle has moved more than half the skin; contact history
-// carried across rebuilds. Each step computes pair forces in parallel over rows (each pair is
-// owned by its row), then every particle gathers its forces in a fixed order (own pairs by j,
-// wall contacts, pairs where it is the second particle by i). No floating-point atomics, no
-// thread-dependent reductions: results are bitwise identical for any number of threads.
+// with a skin and rebuilt when the particles have moved relative to each other by up to the
+// skin (the diagonal of the bounding box of their displacements since the build); history
+// carried across rebuilds. The rebuild works on fixed blocks of particles in parallel and
+// combines them in block order (world.cpp says why that does not depend on the thread count).
+// Each step computes pair forces in parallel over rows (each pair is owned by its row), then
+// every particle gathers its forces in a fixed order (own pairs by j, wall contacts, pairs
+// where it is the second particle by i). No floating-point atomics, no thread-dependent
+// reductions: results are bitwise identical for any number of threads.
 // The step is a template over the features a scene uses (contact law, bonds, rotation,
 // dashpot, damping, gravity), so a scene does not pay for physics it does not use.
 #pragma once
@@ -303,7 +306,7 @@ class World {
   int ncx_ = 0, ncy_ = 0;
   double cell_ = 0.0;
   std::vector<int32_t> cell_start_, cell_items_, particle_cell_;
-  struct RowBuffer;  // per-thread scratch of rebuild()
+  struct RowBuffer;  // scratch of one fixed block of particles in rebuild()
   std::vector<RowBuffer> row_buffers_;
 
   // Stability bookkeeping.
