@@ -28,17 +28,8 @@ variants=(
   "bond_at_sigma3_W5600|--bond-after-confinement --width 5600 --height 11200"
   "W5600|--width 5600 --height 11200"
 )
-for v in "${variants[@]}"; do
-  name="${v%%|*}"
-  args="${v#*|}"
-  if [[ -f "$out/$name/summary.json" ]]; then
-    echo "$name: done before, skipped"
-    continue
-  fi
-  echo "$name: demcal biaxial $common $args"
-  start=$(date +%s)
-  # shellcheck disable=SC2086
-  "$demcal" biaxial "$material" $common $args --jobs 2 --no-figures --quiet --out "$out/$name" || \
-    echo "$name: exit code $? (see $out/$name/summary.json)"
-  echo "$name: $(( $(date +%s) - start )) s"
-done
+with_common=()
+for v in "${variants[@]}"; do with_common+=("${v%%|*}|$common ${v#*|}"); done
+# shellcheck source=run_settings.sh
+source "$here/run_settings.sh"
+run_settings "${with_common[@]}"

@@ -31,17 +31,6 @@ settings=(
   "W4000_r2e-5_dt0.075|--width 4000 --height 8000 --strain-rate 2e-5 --dt 0.075 --seeds 2"
   "W5600_r1e-5_dt0.05|--width 5600 --height 11200 --strain-rate 1e-5 --seeds 2"
 )
-for s in "${settings[@]}"; do
-  name="${s%%|*}"
-  args="${s#*|}"
-  if [[ -f "$out/$name/summary.json" ]]; then
-    echo "$name: done before, skipped"
-    continue
-  fi
-  echo "$name: demcal biaxial $args"
-  start=$(date +%s)
-  # shellcheck disable=SC2086
-  "$demcal" biaxial "$material" $args --jobs 2 --no-figures --quiet --out "$out/$name" || \
-    echo "$name: exit code $? (see $out/$name/summary.json)"
-  echo "$name: $(( $(date +%s) - start )) s"
-done
+# shellcheck source=run_settings.sh
+source "$here/run_settings.sh"
+run_settings "${settings[@]}"
