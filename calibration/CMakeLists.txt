@@ -1,12 +1,13 @@
 # Calibration: Mohr-Coulomb envelopes from failure states (mohr_coulomb.h) and their input files
 # (peaks_csv.h); biaxial suites over pressures and seeds (biaxial_suite.h) and their outputs
-# (suite_report.h); parameter spaces (parameter_space.h); later objectives and the NLopt/Ceres drivers.
+# (suite_report.h); parameter spaces (parameter_space.h), targets (targets.h); later objectives and the NLopt/Ceres drivers.
 add_library(demcal_calibration STATIC
   biaxial_suite.cpp
   mohr_coulomb.cpp
   parameter_space.cpp
   peaks_csv.cpp
   suite_report.cpp
+  targets.cpp
 )
 target_include_directories(demcal_calibration
   PUBLIC ${CMAKE_SOURCE_DIR}

@@ -1,0 +1,62 @@
+// Calibration targets: observables of a biaxial suite (biaxial_suite.h) with target values and
+// tolerances, the residuals an optimiser minimises, and the target file format.
+//
+// Observables (SI units; the names are the file's):
+//   cohesion, friction_angle_deg                   pooled peak envelope [Pa], [deg]
+//   residual_cohesion, residual_friction_angle_deg pooled residual envelope [Pa], [deg]
+//   youngs_modulus, poisson_ratio                  mean over the seeds of the per-seed mean
+//                                                  over pressures [Pa], [-]
+//   peak_deviator_<P>MPa                           mean peak deviator over the seeds at the
+//                                                  confining pressure P MPa, e.g.
+//                                                  peak_deviator_10MPa [Pa]
+// An observable the suite cannot give (a failed fit, a pressure not in the suite) is NaN.
+//
+// Residual of a target: r = weight (observed - value) / tolerance, so |r| < weight is a hit.
+//
+// File (data/targets/li2022.toml is the example), read strictly (experiments/scene/
+// toml_reader.h: an unknown key, a missing value or a bad number names the file, key and
+// line):
+//   name = "li2022"
+//   [[target]]
+//   observable = "cohesion"
+//   value = 10.5e6          # [unit of the observable]
+//   tolerance = 0.1e6       # [unit of the observable], > 0
+//   weight = 1.0            # [-], > 0, optional (default 1)
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "calibration/biaxial_suite.h"
+
+namespace demcal::calibration {
+
+struct Target {
+  std::string observable;
+  double value = 0.0;      ///< [unit of the observable]
+  double tolerance = 0.0;  ///< [unit of the observable], > 0
+  double weight = 1.0;     ///< [-], > 0
+};
+
+struct TargetSet {
+  std::string name;
+  std::vector<Target> targets;
+  /// False with a message naming the target when an observable is unknown or repeated, or a
+  /// value, tolerance or weight is not finite or not > 0 where required.
+  bool IsValid(std::string* error) const;
+};
+
+/// Whether `name` is an observable (see the file comment); `unit` gets its unit.
+bool is_observable(const std::string& name, std::string* unit = nullptr);
+/// The observable of a suite result, NaN when the suite cannot give it.
+double suite_observable(const BiaxialSuiteResult& result, const std::string& name);
+/// One residual per target (NaN where the observable is NaN).
+std::vector<double> target_residuals(const TargetSet& targets, const BiaxialSuiteResult& result);
+
+/// Reads a target file. Throws scene::ConfigError (file, key, line) on any problem.
+TargetSet read_targets_file(const std::filesystem::path& file);
+TargetSet parse_targets(std::string_view toml_text, const std::string& file_name);
+
+}  // namespace demcal::calibration
