@@ -3,6 +3,7 @@
 # (suite_report.h); parameter spaces (parameter_space.h), targets (targets.h); later objectives and the NLopt/Ceres drivers.
 add_library(demcal_calibration STATIC
   biaxial_suite.cpp
+  evaluation_log.cpp
   mohr_coulomb.cpp
   parameter_space.cpp
   peaks_csv.cpp
