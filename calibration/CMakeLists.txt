@@ -5,6 +5,7 @@ add_library(demcal_calibration STATIC
   biaxial_suite.cpp
   evaluation_log.cpp
   mohr_coulomb.cpp
+  objective.cpp
   parameter_space.cpp
   peaks_csv.cpp
   suite_report.cpp
