@@ -5,6 +5,7 @@ add_library(demcal_calibration STATIC
   biaxial_suite.cpp
   evaluation_log.cpp
   mohr_coulomb.cpp
+  nlopt_search.cpp
   objective.cpp
   parameter_space.cpp
   peaks_csv.cpp
@@ -15,4 +16,5 @@ target_include_directories(demcal_calibration
   PUBLIC ${CMAKE_SOURCE_DIR}
   PRIVATE ${FCCP_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(demcal_calibration
-  PUBLIC demcal_experiments demcal_solver Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PUBLIC demcal_experiments demcal_solver Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt)
