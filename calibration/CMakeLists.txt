@@ -3,6 +3,7 @@
 # (suite_report.h); parameter spaces (parameter_space.h), targets (targets.h); later objectives and the NLopt/Ceres drivers.
 add_library(demcal_calibration STATIC
   biaxial_suite.cpp
+  ceres_search.cpp
   evaluation_log.cpp
   mohr_coulomb.cpp
   nlopt_search.cpp
@@ -17,4 +18,4 @@ target_include_directories(demcal_calibration
   PRIVATE ${FCCP_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(demcal_calibration
   PUBLIC demcal_experiments demcal_solver Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE NLopt::nlopt)
+  PRIVATE NLopt::nlopt Ceres::ceres)
