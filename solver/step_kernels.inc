@@ -69,12 +69,16 @@ void World::compute_pair_forces() {
   const int32_t* wrow = wrow_start_.data();
   const bool any_walls = !walls_.empty();
 
+  // Dynamic schedule: rows differ in cost (dense pile vs. free fall); every row's result is
+  // independent of the thread that computes it, so the chunk size may depend on the thread
+  // count. About 8 chunks per thread, 64 to 1024 rows: on the 20,000-particle settle benchmark
+  // at 2 threads, chunks of 1024 ran 1.08x faster than 256 (median of 3 paired runs) and
+  // chunks of 64 0.79x (the grabs and the broken streams cost more than the balance gains).
+  const int chunk = std::clamp(n / (8 * std::max(1, threads_)), 64, 1024);
 #pragma omp parallel num_threads(threads_)
   {
     std::vector<BondBreak>& my_breaks = thread_breaks_[thread_id()];
-    // Dynamic schedule: rows differ in cost (dense pile vs. free fall); every row's result is
-    // independent of the thread that computes it.
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, chunk)
     for (int i = 0; i < n; ++i) {
       Vec2 fi{0.0, 0.0};
       double ti = 0.0;
@@ -223,7 +227,10 @@ void World::gather_and_integrate() {
   double dlo_x = kBig, dlo_y = kBig, dhi_x = -kBig, dhi_y = -kBig;
   bool any_moved = false;
 
-#pragma omp parallel for schedule(dynamic, 512) num_threads(threads_) \
+  // Chunks as in pass 1 (about 4 per thread, 128 to 2048 particles; results do not depend on
+  // them).
+  const int chunk = std::clamp(n / (4 * std::max(1, threads_)), 128, 2048);
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads_) \
     reduction(min : bad, lost, dlo_x, dlo_y) reduction(max : dhi_x, dhi_y) \
     reduction(|| : any_moved)
   for (int i = 0; i < n; ++i) {
