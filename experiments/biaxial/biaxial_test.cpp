@@ -246,9 +246,10 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     world.set_time_step(dt);
     sum.dt_s = dt;
     sum.setup_time_s = seconds_since(t_start);
-    auto update_dt = [&](BoxServo& servo) {
+    // With dt = 0: dt = dt_safety x the critical step `critical` (evaluated by the caller).
+    auto update_dt = [&](BoxServo& servo, double critical) {
       if (o.dt > 0.0) return;
-      dt = o.dt_safety * world.critical_time_step();
+      dt = o.dt_safety * critical;
       world.set_time_step(dt);
       servo.refresh();
       sum.dt_s = dt;
@@ -294,7 +295,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
           for (double v : st.side) within = within && std::abs(v / sigma3 - 1.0) <= o.confinement_tolerance;
           steady = within && unbalanced_force_ratio(world) <= o.quasi_static_ratio;
         }
-        if (sum.confinement_steps % kDtUpdateEvery == 0) update_dt(servo);
+        if (o.dt <= 0.0 && sum.confinement_steps % kDtUpdateEvery == 0)
+          update_dt(servo, world.critical_time_step());
       }
       BoxServo::stop(world, all);
     }
@@ -444,16 +446,18 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       }
       servo.update(world, lateral, target, t, dt);
       if (step % kDtUpdateEvery == 0) {
-        update_dt(servo);
         // The contacts stiffen as sigma_1 grows: the critical step falls during the loading.
-        const double ratio = dt / world.critical_time_step();
+        // One evaluation serves the dt update (dt = 0) and the guard.
+        const double critical = world.critical_time_step();
+        update_dt(servo, critical);
+        const double ratio = dt / critical;
         sum.max_dt_ratio = std::max(sum.max_dt_ratio, ratio);
         if (ratio > o.max_dt_ratio) {
           end = BiaxialSummary::kUnstable;
           end_message = format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at "
                                "axial strain %.4g (limit max_dt_ratio = %.3g; beyond it the peaks are "
                                "wrong without any visible instability); use a smaller dt",
-                               dt, ratio, world.critical_time_step(), now.axial_strain, o.max_dt_ratio);
+                               dt, ratio, critical, now.axial_strain, o.max_dt_ratio);
           break;
         }
       }
