@@ -49,7 +49,6 @@ inline double sign_of(double v) { return static_cast<double>((v > 0.0) - (v < 0.
 
 template <ContactLaw kLaw, bool kBonds, bool kRotation, bool kDashpot>
 void World::compute_pair_forces() {
-  const int n = num_particles();
   const double dt = dt_;
   const Vec2* pos = pos_.data();
   const Vec2* vel = vel_.data();
@@ -69,17 +68,15 @@ void World::compute_pair_forces() {
   const int32_t* wrow = wrow_start_.data();
   const bool any_walls = !walls_.empty();
 
-  // Dynamic schedule: rows differ in cost (dense pile vs. free fall); every row's result is
-  // independent of the thread that computes it, so the chunk size may depend on the thread
-  // count. About 8 chunks per thread, 64 to 1024 rows: on the 20,000-particle settle benchmark
-  // at 2 threads, chunks of 1024 ran 1.08x faster than 256 (median of 3 paired runs) and
-  // chunks of 64 0.79x (the grabs and the broken streams cost more than the balance gains).
-  const int chunk = std::clamp(n / (8 * std::max(1, threads_)), 64, 1024);
+  const int* part = balance_pairs_.bounds();
+  const int nparts = balance_pairs_.parts();
 #pragma omp parallel num_threads(threads_)
   {
     std::vector<BondBreak>& my_breaks = thread_breaks_[thread_id()];
-#pragma omp for schedule(dynamic, chunk)
-    for (int i = 0; i < n; ++i) {
+    const int nt = team_size();
+    const double t0 = nparts > 1 ? wall_seconds() : 0.0;
+    for (int blk = thread_id(); blk < nparts; blk += nt)
+    for (int i = part[blk]; i < part[blk + 1]; ++i) {
       Vec2 fi{0.0, 0.0};
       double ti = 0.0;
       const Vec2 xi = pos[i];
@@ -207,6 +204,7 @@ void World::compute_pair_forces() {
       force_own_[i] = fi;
       if constexpr (kRotation) torque_own_[i] = ti;
     }
+    if (nparts > 1 && nt == nparts) balance_pairs_.record(thread_id(), wall_seconds() - t0);
   }
 }
 
@@ -227,13 +225,16 @@ void World::gather_and_integrate() {
   double dlo_x = kBig, dlo_y = kBig, dhi_x = -kBig, dhi_y = -kBig;
   bool any_moved = false;
 
-  // Chunks as in pass 1 (about 4 per thread, 128 to 2048 particles; results do not depend on
-  // them).
-  const int chunk = std::clamp(n / (4 * std::max(1, threads_)), 128, 2048);
-#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads_) \
+  const int* part = balance_integrate_.bounds();
+  const int nparts = balance_integrate_.parts();
+#pragma omp parallel num_threads(threads_) \
     reduction(min : bad, lost, dlo_x, dlo_y) reduction(max : dhi_x, dhi_y) \
     reduction(|| : any_moved)
-  for (int i = 0; i < n; ++i) {
+  {
+  const int nt = team_size();
+  const double t0 = nparts > 1 ? wall_seconds() : 0.0;
+  for (int blk = thread_id(); blk < nparts; blk += nt)
+  for (int i = part[blk]; i < part[blk + 1]; ++i) {
     if (!active_[i]) continue;
     Vec2 f = force_own_[i];
     double tq = kRotation ? torque_own_[i] : 0.0;
@@ -304,6 +305,8 @@ void World::gather_and_integrate() {
     dhi_x = std::max(dhi_x, moved.x);
     dhi_y = std::max(dhi_y, moved.y);
     any_moved = true;
+  }
+  if (nparts > 1 && nt == nparts) balance_integrate_.record(thread_id(), wall_seconds() - t0);
   }
 
   if (bad != std::numeric_limits<int>::max()) {

@@ -27,6 +27,23 @@ int thread_id() {
 #endif
 }
 
+int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
+// Seconds on a monotonic clock (for the load balance only; never for results).
+double wall_seconds() {
+#ifdef _OPENMP
+  return omp_get_wtime();
+#else
+  return 0.0;
+#endif
+}
+
 int default_threads() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -221,6 +238,8 @@ World::World(WorldSetup setup)
   skin_ = options_.skin > 0.0 ? options_.skin : 0.4 * r_min;
   wall_skin_ = kWallSkinFactor * skin_;
   threads_ = options_.threads > 0 ? options_.threads : default_threads();
+  balance_pairs_.set_threads(threads_);
+  balance_integrate_.set_threads(threads_);
   thread_breaks_.resize(threads_);
   wall_disp_at_build_.assign(walls_.size(), Vec2{});
   compute_domain();
@@ -618,9 +637,27 @@ void World::rebuild() {
     }
   }
 
+  partition_rows();
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_disp_at_build_[w] = walls_[w].displacement;
   need_rebuild_ = false;
   ++rebuilds_;
+}
+
+// Cost models of the two step passes for their load balance (solver/load_balance.h): pass 1
+// costs 1 per particle and 1 per pair and wall candidate, pass 2 1 per particle and 1 per
+// gathered pair force. The measured times correct the model.
+void World::partition_rows() {
+  const int n = num_particles();
+  std::vector<int64_t> c1(static_cast<std::size_t>(n) + 1, 0), c2(c1.size(), 0);
+  for (int i = 0; i < n; ++i) {
+    const bool on = active_[i] != 0;
+    c1[i + 1] = c1[i] + (on ? 1 + (row_start_[i + 1] - row_start_[i]) +
+                                  (wrow_start_[i + 1] - wrow_start_[i])
+                            : 0);
+    c2[i + 1] = c2[i] + (on ? 1 + (trow_start_[i + 1] - trow_start_[i]) : 0);
+  }
+  balance_pairs_.set_costs(std::move(c1));
+  balance_integrate_.set_costs(std::move(c2));
 }
 
 // ----------------------------------------------------------------------------------------
@@ -797,6 +834,7 @@ bool World::step() {
   if (!status_.ok()) return false;
   if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
   if (need_rebuild_) rebuild();
+  if (!balance_pairs_.covers(num_particles())) partition_rows();
   dispatch_pair_forces();
   dispatch_integrate();
   finish_step();
@@ -830,6 +868,8 @@ void World::finish_step() {
               [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
     bonds_intact_ -= static_cast<int64_t>(nb);
   }
+  balance_pairs_.end_step();
+  balance_integrate_.end_step();
   ++step_;
   ++version_;
 }

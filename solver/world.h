@@ -33,6 +33,7 @@
 #include "solver/bond.h"
 #include "solver/group.h"
 #include "solver/line_wall.h"
+#include "solver/load_balance.h"
 #include "solver/mass_model.h"
 #include "solver/material.h"
 #include "solver/vec2.h"
@@ -226,6 +227,7 @@ class World {
 
  private:
   void rebuild();
+  void partition_rows();
   template <ContactLaw kLaw, bool kBonds, bool kRotation, bool kDashpot>
   void compute_pair_forces();
   template <bool kRotation, bool kLocal, bool kViscous, bool kGravity>
@@ -280,6 +282,8 @@ class World {
   struct PairForce { double fx, fy, torque_j; };
   std::vector<PairForce> pair_force_;
   std::vector<int32_t> trow_start_, tpair_;  // transposed: pairs where particle is j
+  // Particle ranges of the two step passes, one per thread (solver/load_balance.h).
+  PassBalancer balance_pairs_, balance_integrate_;
   // Wall contacts (CSR by particle).
   std::vector<int32_t> wrow_start_, wc_wall_;
   std::vector<double> wc_shear_;
