@@ -10,36 +10,52 @@ namespace demcal::calibration {
 
 namespace {
 
+// The point and its 2n difference points go to the batch function together (the values of a
+// Jacobian are independent simulations that can run at the same time).
 class DifferencedCost : public ceres::CostFunction {
  public:
-  DifferencedCost(const UnitResiduals& f, int m, int n, double h, CeresSearchResult& stats)
+  DifferencedCost(const UnitBatch& f, int m, int n, double h, CeresSearchResult& stats)
       : f_(f), m_(m), n_(n), h_(h), stats_(stats) {
     set_num_residuals(m);
     mutable_parameter_block_sizes()->push_back(n);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    std::vector<double> u(parameters[0], parameters[0] + n_);
-    const auto r0 = call(u, true);
+    const std::vector<double> u(parameters[0], parameters[0] + n_);
+    const bool want_jacobian = jacobians && jacobians[0];
+    std::vector<UnitPoint> points = {u};
+    std::vector<double> up(n_), down(n_);
+    if (want_jacobian) {
+      for (int k = 0; k < n_; ++k) {
+        up[k] = std::min(1.0, u[k] + h_);
+        down[k] = std::max(0.0, u[k] - h_);
+        std::vector<double> a = u, b = u;
+        a[k] = up[k];
+        b[k] = down[k];
+        points.push_back(a);
+        points.push_back(b);
+      }
+    }
+    const std::vector<std::optional<std::vector<double>>> r = call(points);
+    const auto& r0 = r[0];
     if (!r0) return false;
     std::copy(r0->begin(), r0->end(), residuals);
-    if (!jacobians || !jacobians[0]) return true;
+    double c = 0.0;
+    for (double x : *r0) c += 0.5 * x * x;
+    stats_.cost_history.push_back(c);
+    if (!want_jacobian) return true;
     double* jac = jacobians[0];  // row-major m x n
     for (int k = 0; k < n_; ++k) {
-      const double up = std::min(1.0, u[k] + h_), down = std::max(0.0, u[k] - h_);
-      std::vector<double> a = u, b = u;
-      a[k] = up;
-      b[k] = down;
-      const auto ra = call(a, false);
-      const auto rb = call(b, false);
+      const auto& ra = r[1 + 2 * k];
+      const auto& rb = r[2 + 2 * k];
       // A failed side falls back to the one-sided difference with the centre value (a point
       // next to a region where the runs fail still has a slope); both sides failed: false.
-      if (ra && rb)
-        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*ra)[i] - (*rb)[i]) / (up - down);
-      else if (ra && up > u[k])
-        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*ra)[i] - (*r0)[i]) / (up - u[k]);
-      else if (rb && down < u[k])
-        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*r0)[i] - (*rb)[i]) / (u[k] - down);
+      if (ra && rb && up[k] > down[k])
+        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*ra)[i] - (*rb)[i]) / (up[k] - down[k]);
+      else if (ra && up[k] > u[k])
+        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*ra)[i] - (*r0)[i]) / (up[k] - u[k]);
+      else if (rb && down[k] < u[k])
+        for (int i = 0; i < m_; ++i) jac[i * n_ + k] = ((*r0)[i] - (*rb)[i]) / (u[k] - down[k]);
       else
         return false;
     }
@@ -47,33 +63,49 @@ class DifferencedCost : public ceres::CostFunction {
   }
 
  private:
-  std::optional<std::vector<double>> call(const std::vector<double>& u, bool value) const {
-    ++stats_.evaluations;
-    std::optional<std::vector<double>> r;
+  std::vector<std::optional<std::vector<double>>> call(const std::vector<UnitPoint>& points) const {
+    stats_.evaluations += static_cast<int>(points.size());
+    ++stats_.batches;
+    std::vector<std::optional<std::vector<double>>> r;
     try {
-      r = f_(u);
+      r = f_(points);
     } catch (const std::exception&) {
-      r.reset();
+      r.clear();
     }
-    bool finite = r && static_cast<int>(r->size()) == m_;
-    if (finite)
-      for (double x : *r) finite = finite && std::isfinite(x);
-    if (!finite) {
-      ++stats_.failures;
-      return std::nullopt;
-    }
-    if (value) {
-      double c = 0.0;
-      for (double x : *r) c += 0.5 * x * x;
-      stats_.cost_history.push_back(c);
+    r.resize(points.size());
+    for (auto& x : r) {
+      bool finite = x && static_cast<int>(x->size()) == m_;
+      if (finite)
+        for (double v : *x) finite = finite && std::isfinite(v);
+      if (!finite) {
+        ++stats_.failures;
+        x.reset();
+      }
     }
     return r;
   }
 
-  const UnitResiduals& f_;
+  const UnitBatch& f_;
   int m_, n_;
   double h_;
   CeresSearchResult& stats_;
+};
+
+// Ends the solve when options.should_stop says so (e.g. every target hit).
+class StopCallback : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const std::function<bool()>& stop, bool& stopped) : stop_(stop), stopped_(stopped) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    if (stop_ && stop_()) {
+      stopped_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<bool()>& stop_;
+  bool& stopped_;
 };
 
 }  // namespace
@@ -92,6 +124,16 @@ bool CeresSearchOptions::IsValid(std::string* error) const {
 }
 
 CeresSearchResult ceres_search(const UnitResiduals& f, int residual_count, std::vector<double> start,
+                               const CeresSearchOptions& o) {
+  const UnitBatch batch = [&f](const std::vector<UnitPoint>& points) {
+    std::vector<std::optional<std::vector<double>>> r;
+    for (const UnitPoint& p : points) r.push_back(f(p));
+    return r;
+  };
+  return ceres_search(batch, residual_count, std::move(start), o);
+}
+
+CeresSearchResult ceres_search(const UnitBatch& f, int residual_count, std::vector<double> start,
                                const CeresSearchOptions& o) {
   CeresSearchResult r;
   std::string why;
@@ -121,13 +163,15 @@ CeresSearchResult ceres_search(const UnitResiduals& f, int residual_count, std::
     so.logging_type = ceres::SILENT;
     so.minimizer_progress_to_stdout = false;
     so.num_threads = 1;
+    StopCallback stop(o.should_stop, r.stopped);
+    so.callbacks.push_back(&stop);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     r.iterations = static_cast<int>(summary.iterations.size());
     r.best_unit = x;
     r.best_cost = summary.final_cost;
     r.ok = summary.IsSolutionUsable();
-    r.message = summary.BriefReport();
+    r.message = r.stopped ? "stopped on request (should_stop); " + summary.BriefReport() : summary.BriefReport();
   } catch (const std::exception& e) {
     r.message = std::string("ceres stopped: ") + e.what();
   }

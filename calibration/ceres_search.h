@@ -12,6 +12,8 @@
 #pragma once
 
 #include <functional>
+
+#include "calibration/batch.h"
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +28,8 @@ struct CeresSearchOptions {
   int max_iterations = 20;      ///< Ceres iterations (each: 1 + 2n evaluations at most)
   double difference_step = 0.05;  ///< h in the unit cube, in (0, 0.5]
   double function_tolerance = 1e-6;  ///< relative decrease of the cost to stop [-]
+  /// Asked after every iteration; true ends the solve (e.g. every target hit). Optional.
+  std::function<bool()> should_stop;
   bool IsValid(std::string* error) const;
 };
 
@@ -37,12 +41,19 @@ struct CeresSearchResult {
   int evaluations = 0;            ///< residual evaluations (values and differences)
   int failures = 0;
   int iterations = 0;
+  int batches = 0;                ///< calls of the batch function (a value and its differences
+                                  ///< go together: 1 + 2n points)
+  bool stopped = false;           ///< options.should_stop ended the solve
   std::vector<double> cost_history;  ///< 0.5 sum r^2 of each successful value evaluation
 };
 
 /// Minimises 0.5 |r(u)|^2 over [0, 1]^n from `start`. `residual_count` is the size of r.
 /// Never throws for bad options or failed evaluations: the result says so.
 CeresSearchResult ceres_search(const UnitResiduals& r, int residual_count, std::vector<double> start,
+                               const CeresSearchOptions& options);
+/// The same with a batch function: the value at a point and its 2n difference points are
+/// asked for in one batch, so they can run at the same time.
+CeresSearchResult ceres_search(const UnitBatch& r, int residual_count, std::vector<double> start,
                                const CeresSearchOptions& options);
 
 }  // namespace demcal::calibration

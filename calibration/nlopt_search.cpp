@@ -52,6 +52,10 @@ double trampoline(const std::vector<double>& x, std::vector<double>& /*grad: der
     ++r.failures;
   }
   r.best_so_far.push_back(r.best_value);
+  if (c.options->should_stop && c.options->should_stop()) {
+    r.stopped = true;
+    throw nlopt::forced_stop();
+  }
   return seen;
 }
 
@@ -131,7 +135,7 @@ SearchResult nlopt_search(const UnitObjective& f, std::vector<double> start, con
     if (!r.ok) r.message = "no successful evaluation (" + r.message + ")";
   } catch (const std::exception& e) {
     r.ok = !r.best_unit.empty();
-    r.message = std::string("nlopt stopped: ") + e.what();
+    r.message = r.stopped ? "stopped on request (should_stop)" : std::string("nlopt stopped: ") + e.what();
   }
   return r;
 }

@@ -32,6 +32,8 @@ struct NloptSearchOptions {
   double initial_step = 0.1;      ///< initial step of the local methods (unit cube) [-]
   double failure_penalty = 1e6;   ///< value seen by NLopt for a failed evaluation [-]
   uint64_t seed = 1;              ///< of the stochastic methods
+  /// Asked after every evaluation; true ends the search (e.g. every target hit). Optional.
+  std::function<bool()> should_stop;
   bool IsValid(std::string* error) const;
 };
 
@@ -46,6 +48,7 @@ struct SearchResult {
   int evaluations = 0;
   int failures = 0;
   std::vector<double> best_so_far;  ///< after each evaluation (HUGE_VAL before a success)
+  bool stopped = false;             ///< options.should_stop ended the search
 };
 
 /// Minimises `f` over [0, 1]^n from `start` (clamped into the cube). Never throws for a bad

@@ -1,5 +1,6 @@
 #include "calibration/objective.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -35,29 +36,24 @@ std::vector<LogColumn> SuiteObjective::observable_columns() const {
   return c;
 }
 
-Evaluation SuiteObjective::evaluate(const std::vector<double>& values) {
-  Evaluation e;
-  if (log_) {
-    if (auto r = log_->find(values)) {
-      e.record = *r;
-      e.from_log = true;
-      return e;
-    }
-  }
-  EvaluationRecord& r = e.record;
+EvaluationRecord SuiteObjective::simulate(const std::vector<double>& values, int jobs) const {
+  EvaluationRecord r;
   r.parameters = values;
   const std::size_t nt = targets_.targets.size();
   r.observables.assign(nt, std::nan(""));
   r.residuals.assign(nt, std::nan(""));
   r.objective = std::nan("");
-  const biaxial::DemMaterial m = material(values);
-  std::string why;
-  if (!m.IsValid(&why)) {
-    r.status = "invalid_material";
-    r.message = why;
-  } else {
-    const BiaxialSuiteResult s = run_biaxial_suite(m, suite_);
-    ++simulations_;
+  try {
+    const biaxial::DemMaterial m = material(values);
+    std::string why;
+    if (!m.IsValid(&why)) {
+      r.status = "invalid_material";
+      r.message = why;
+      return r;
+    }
+    BiaxialSuiteOptions suite = suite_;
+    if (jobs > 0) suite.jobs = jobs;
+    const BiaxialSuiteResult s = run_biaxial_suite(m, suite);
     r.wall_time_s = s.wall_time_s;
     for (std::size_t k = 0; k < nt; ++k) r.observables[k] = suite_observable(s, targets_.targets[k].observable);
     r.residuals = target_residuals(targets_, s);
@@ -77,9 +73,50 @@ Evaluation SuiteObjective::evaluate(const std::vector<double>& values) {
       r.status = "ok";
       r.objective = sum;
     }
+  } catch (const std::exception& e) {
+    r.status = "error";
+    r.message = e.what();
   }
-  if (log_) r = log_->append(r);
-  return e;
+  return r;
+}
+
+Evaluation SuiteObjective::evaluate(const std::vector<double>& values) {
+  return evaluate_batch({values}).front();
+}
+
+std::vector<Evaluation> SuiteObjective::evaluate_batch(const std::vector<std::vector<double>>& points) {
+  std::vector<Evaluation> out(points.size());
+  std::vector<std::vector<double>> to_run;
+  std::vector<std::vector<std::size_t>> owners;  // batch indices of each point run
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (log_) {
+      if (auto r = log_->find(points[k])) {
+        out[k].record = *r;
+        out[k].from_log = true;
+        continue;
+      }
+    }
+    const auto same = std::find(to_run.begin(), to_run.end(), points[k]);
+    if (same != to_run.end()) {
+      owners[same - to_run.begin()].push_back(k);
+      continue;
+    }
+    to_run.push_back(points[k]);
+    owners.push_back({k});
+  }
+  if (to_run.empty()) return out;
+  const BatchRunner::Simulate sim = [this](const std::vector<double>& v, int jobs) { return simulate(v, jobs); };
+  runner_->run(to_run, sim, [&](int i, EvaluationRecord r) {
+    if (r.status != "invalid_material") ++simulations_;  // (nothing was run for those)
+    if (log_) r = log_->append(r);
+    for (std::size_t n = 0; n < owners[i].size(); ++n) {
+      Evaluation& e = out[owners[i][n]];
+      e.record = r;
+      e.from_log = n > 0;  // a repeat within the batch is served by the first
+    }
+    if (observer_) observer_(out[owners[i].front()]);
+  });
+  return out;
 }
 
 }  // namespace demcal::calibration

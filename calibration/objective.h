@@ -11,8 +11,10 @@
 // penalty).
 #pragma once
 
+#include <functional>
 #include <vector>
 
+#include "calibration/batch_runner.h"
 #include "calibration/biaxial_suite.h"
 #include "calibration/evaluation_log.h"
 #include "calibration/parameter_space.h"
@@ -32,8 +34,22 @@ class SuiteObjective {
   SuiteObjective(biaxial::DemMaterial base, ParameterSpace space, TargetSet targets,
                  BiaxialSuiteOptions suite, EvaluationLog* log);
 
+  SuiteObjective(const SuiteObjective&) = delete;  // holds a pointer to its own runner
+  SuiteObjective& operator=(const SuiteObjective&) = delete;
   /// Evaluates at physical parameter values (space order).
   Evaluation evaluate(const std::vector<double>& values);
+  /// Evaluates a batch: points found in the log (or repeated within the batch) are not run
+  /// again; the others go to the runner together and are logged as each completes.
+  /// Results in the order of `points`.
+  std::vector<Evaluation> evaluate_batch(const std::vector<std::vector<double>>& points);
+  /// One simulation, no log: the suite with `jobs` concurrent tests (0 = the suite's own
+  /// setting). Thread-safe; never throws.
+  EvaluationRecord simulate(const std::vector<double>& values, int jobs) const;
+  /// Where batches run (not owned; must outlive this object). Default: a LocalRunner on all
+  /// cores.
+  void set_runner(BatchRunner* runner) { runner_ = runner; }
+  /// Called after each evaluation of a batch is logged (completion order), e.g. for progress.
+  void set_observer(std::function<void(const Evaluation&)> observer) { observer_ = std::move(observer); }
 
   /// The material of a parameter vector.
   biaxial::DemMaterial material(const std::vector<double>& values) const;
@@ -51,6 +67,9 @@ class SuiteObjective {
   TargetSet targets_;
   BiaxialSuiteOptions suite_;
   EvaluationLog* log_;
+  LocalRunner local_;
+  BatchRunner* runner_ = &local_;
+  std::function<void(const Evaluation&)> observer_;
   int simulations_ = 0;
 };
 

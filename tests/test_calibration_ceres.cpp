@@ -25,7 +25,7 @@ TEST_CASE("Ceres solves a linear least-squares problem in the unit cube", "[cali
   for (const char* method : {"levenberg_marquardt", "dogleg"}) {
     CeresSearchOptions o;
     o.method = method;
-    const auto r = ceres_search([](const auto& u) { return residuals(u, 0.0); }, 2, {0.9, 0.1}, o);
+    const auto r = ceres_search([](const std::vector<double>& u) { return residuals(u, 0.0); }, 2, {0.9, 0.1}, o);
     INFO(method << ": " << r.message);
     REQUIRE(r.ok);
     CHECK(r.best_unit[0] == Approx(0.3).margin(1e-6));
