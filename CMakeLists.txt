@@ -23,6 +23,16 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Open MPI (Debian libopenmpi-dev) spreads the evaluations of a calibration over ranks
+# (calibration/mpi_runner.h). Without it demcal builds and runs on the local cores only.
+option(DEMCAL_WITH_MPI "Distribute calibration evaluations over MPI ranks" ON)
+if(DEMCAL_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(WARNING "MPI not found: building without it (apt-get install libopenmpi-dev)")
+    set(DEMCAL_WITH_MPI OFF)
+  endif()
+endif()
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 
 set(DEMCAL_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Location of the shared reference data")

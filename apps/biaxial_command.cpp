@@ -9,6 +9,7 @@
 #include "calibration/biaxial_suite.h"
 #include "calibration/suite_report.h"
 #include "exit_codes.h"
+#include "figure_script.h"
 #include "experiments/biaxial/material_file.h"
 #include "experiments/scene/config_error.h"
 
@@ -16,38 +17,14 @@ namespace demcal::cli {
 
 namespace {
 
-/// The interpreter for the figure scripts: $DEMCAL_PYTHON, /usr/bin/python3 (Debian's, which
-/// has python3-matplotlib), or python3 on the PATH.
-std::string python_interpreter() {
-  if (const char* p = std::getenv("DEMCAL_PYTHON"); p && *p) return p;
-  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
-  return "python3";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 /// Draws the figures of `dir`; returns false (and says why on `err`) when it could not.
 bool draw_figures(const std::filesystem::path& dir, const std::string& paper_peaks, std::ostream& err) {
-  const std::filesystem::path script =
-      std::filesystem::path(DEMCAL_SOURCE_DIR) / "reports" / "biaxial" / "plot_biaxial.py";
-  if (!std::filesystem::exists(script)) {
-    err << "warning: no figures: " << script.string() << " not found\n";
-    return false;
+  std::vector<std::string> args = {dir.string(), "--quiet"};
+  if (!paper_peaks.empty()) {
+    args.push_back("--paper");
+    args.push_back(paper_peaks);
   }
-  std::string cmd = shell_quote(python_interpreter()) + " " + shell_quote(script.string()) + " " +
-                    shell_quote(dir.string()) + " --quiet";
-  if (!paper_peaks.empty()) cmd += " --paper " + shell_quote(paper_peaks);
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    err << "warning: the figures could not be drawn (" << cmd << " returned " << rc
-        << "); the results are written\n";
-    return false;
-  }
-  return true;
+  return run_figure_script("reports/biaxial/plot_biaxial.py", args, err);
 }
 
 }  // namespace

@@ -4,14 +4,25 @@
 // (exit_codes.h).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <memory>
 
 #include "demcal_version.h"
 #include "exit_codes.h"
+#include "analyze_command.h"
 #include "biaxial_command.h"
+#include "calibrate_command.h"
 #include "mohr_coulomb_command.h"
 #include "run_command.h"
 
 int main(int argc, char** argv) {
+  // Under an MPI launcher (calibration/mpi_runner.h); a plain run never touches MPI.
+  std::unique_ptr<demcal::calibration::MpiSession> mpi;
+  try {
+    mpi = std::make_unique<demcal::calibration::MpiSession>(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return demcal::cli::kExitInvalidInput;
+  }
   CLI::App app{"demcal: calibrate 2D DEM rock models and run the tectonic models they serve"};
   app.set_version_flag("--version", std::string("demcal ") + DEMCAL_VERSION);
   app.require_subcommand(1);
@@ -27,6 +38,11 @@ int main(int argc, char** argv) {
   demcal::cli::BiaxialArguments biaxial_args;
   CLI::App* biaxial = demcal::cli::add_biaxial_command(app, biaxial_args);
 
+  demcal::cli::AnalyzeArguments analyze_args;
+  CLI::App* analyze = demcal::cli::add_analyze_command(app, analyze_args);
+  demcal::cli::CalibrateArguments calibrate_args, pipeline_args;
+  CLI::App* calibrate = demcal::cli::add_calibrate_command(app, calibrate_args);
+  CLI::App* pipeline = demcal::cli::add_pipeline_command(app, pipeline_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -34,6 +50,11 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? demcal::cli::kExitOk : demcal::cli::kExitInvalidInput;
   }
+  if (calibrate->parsed()) return demcal::cli::run_calibrate_command(calibrate_args, *mpi, std::cout, std::cerr);
+  if (pipeline->parsed()) return demcal::cli::run_pipeline_command(pipeline_args, *mpi, std::cout, std::cerr);
+  // The other commands are not distributed: rank 0 runs them alone.
+  if (mpi->rank() > 0) return demcal::cli::kExitOk;
+  if (analyze->parsed()) return demcal::cli::run_analyze_command(analyze_args, std::cout, std::cerr);
   if (run->parsed()) return demcal::cli::execute_run_command(run_args);
   if (check->parsed()) return demcal::cli::execute_check_command(check_scene);
   if (mohr_coulomb->parsed())

@@ -170,6 +170,8 @@ std::string suite_curve_path(const SuiteTest& test) {
          "MPa.csv";
 }
 
+ojson suite_options_json(const BiaxialSuiteOptions& o) { return options_json(o); }
+
 nlohmann::ordered_json suite_summary_json(const BiaxialSuiteResult& r, const BiaxialSuiteOptions& o,
                                           const std::string& material_file) {
   ojson j{{"version", DEMCAL_VERSION},

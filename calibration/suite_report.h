@@ -45,6 +45,8 @@ namespace demcal::calibration {
 /// The relative path of a test's curve in the output folder: curves/seed<S>_<P>MPa.csv.
 std::string suite_curve_path(const SuiteTest& test);
 
+/// The suite's options as summary.json's "options" object.
+nlohmann::ordered_json suite_options_json(const BiaxialSuiteOptions& options);
 nlohmann::ordered_json suite_summary_json(const BiaxialSuiteResult& result,
                                           const BiaxialSuiteOptions& options,
                                           const std::string& material_file);

@@ -25,6 +25,9 @@ add_library(demcal_experiments STATIC
   scene/snapshot_writer.cpp
   scene/timeseries_writer.cpp
   scene/toml_reader.cpp
+  shortening/analysis_report.cpp
+  shortening/snapshot_series.cpp
+  shortening/wedge_geometry.cpp
 )
 target_include_directories(demcal_experiments
   PUBLIC ${CMAKE_SOURCE_DIR}

@@ -333,6 +333,25 @@ std::vector<int64_t> TableReader::integers_or(std::string_view key,
   return out;
 }
 
+std::vector<double> TableReader::numbers_or(std::string_view key, const std::vector<double>& fallback,
+                                            std::string_view unit) {
+  const toml::node* n = node(key);
+  if (!n) {
+    record(key, fallback, unit);
+    return fallback;
+  }
+  const auto* a = n->as_array();
+  if (!a) fail(key, "must be an array of numbers, not a " + type_name(*n));
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    if (!e.as_integer() && !e.as_floating_point())
+      fail(key, "must be an array of numbers (found a " + type_name(e) + ")");
+    out.push_back(to_number(key, e));
+  }
+  mark_read(key, out, unit);
+  return out;
+}
+
 std::optional<TableReader> TableReader::maybe_table(std::string_view key) {
   const toml::node* n = node(key);
   if (!n) return std::nullopt;

@@ -86,6 +86,9 @@ class TableReader {
   std::vector<std::string> strings_or(std::string_view key,
                                       const std::vector<std::string>& fallback);
   std::vector<int64_t> integers_or(std::string_view key, const std::vector<int64_t>& fallback);
+  /// An array of finite numbers (integers accepted).
+  std::vector<double> numbers_or(std::string_view key, const std::vector<double>& fallback,
+                                 std::string_view unit);
 
   /// A sub-table (standard or inline). table() requires it; maybe_table() may return none.
   TableReader table(std::string_view key);

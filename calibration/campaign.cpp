@@ -1,0 +1,304 @@
+#include "calibration/campaign.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "calibration/ceres_search.h"
+#include "calibration/nlopt_search.h"
+#include "calibration/objective.h"
+#include "calibration/surrogate.h"
+
+namespace demcal::calibration {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+// The objective seen through the unit cube, with the budget, the hit test and the history.
+class Tracker {
+ public:
+  Tracker(const CampaignConfig& c, SuiteObjective& f, const CampaignRunOptions& o)
+      : c_(c), f_(f), o_(o), start_(Clock::now()) {}
+
+  /// Residuals of a batch of unit points; nullopt for failures and for points over the budget.
+  std::vector<std::optional<std::vector<double>>> residuals(const std::vector<UnitPoint>& unit) {
+    ++batches_;
+    std::vector<std::optional<std::vector<double>>> out(unit.size());
+    std::vector<std::vector<double>> values;
+    std::vector<std::size_t> where;
+    for (std::size_t k = 0; k < unit.size(); ++k) {
+      std::vector<double> v = c_.space.from_unit(unit[k]);
+      const bool known = seen_.count(v) > 0;
+      if (!known && (stop_ || static_cast<int>(seen_.size() + values.size()) >= c_.method.max_evaluations)) {
+        exhausted_ = exhausted_ || !stop_;
+        continue;  // over the budget (or after a hit): not run
+      }
+      values.push_back(std::move(v));
+      where.push_back(k);
+    }
+    if (values.empty()) return out;
+    const std::vector<Evaluation> ev = f_.evaluate_batch(values);
+    for (std::size_t i = 0; i < ev.size(); ++i) {
+      note(values[i], ev[i]);
+      if (ev[i].ok()) out[where[i]] = ev[i].record.residuals;
+    }
+    return out;
+  }
+
+  std::optional<double> objective(const UnitPoint& u) {
+    const auto r = residuals({u});
+    if (!r[0]) return std::nullopt;
+    double s = 0.0;
+    for (double x : *r[0]) s += x * x;
+    return s;
+  }
+
+  bool should_stop() const { return stop_ || exhausted_; }
+  bool hit() const { return hit_; }
+  bool exhausted() const { return exhausted_; }
+  int batches() const { return batches_; }
+
+  void fill(CampaignResult& r) const {
+    r.points = static_cast<int>(seen_.size());
+    r.simulations = simulations_;
+    r.from_log = from_log_;
+    r.failures = failures_;
+    r.batches = batches_;
+    r.history = history_;
+    if (best_) {
+      r.has_best = true;
+      r.best = *best_;
+      r.best_unit = c_.space.to_unit(best_->parameters);
+    }
+  }
+  /// Successful points: unit coordinates and residuals (for the diagnosis).
+  const std::vector<std::pair<std::vector<double>, std::vector<double>>>& successes() const { return ok_points_; }
+
+ private:
+  void note(const std::vector<double>& v, const Evaluation& e) {
+    if (!seen_.insert(v).second) return;  // asked before: counted once
+    if (e.from_log) ++from_log_;
+    else ++simulations_;
+    const EvaluationRecord& rec = e.record;
+    CampaignStep step;
+    step.point = static_cast<int>(seen_.size());
+    step.simulations = simulations_;
+    step.log_index = rec.index;
+    step.objective = rec.objective;
+    if (e.ok()) {
+      ok_points_.emplace_back(c_.space.to_unit(rec.parameters), rec.residuals);
+      if (!best_ || rec.objective < best_->objective) best_ = rec;
+      bool all = true;
+      for (double x : rec.residuals) all = all && std::abs(x) < c_.method.hit_threshold;
+      if (all) {
+        hit_ = true;
+        stop_ = true;
+      }
+    } else {
+      ++failures_;
+    }
+    step.best_objective = best_ ? best_->objective : std::nan("");
+    step.best_observables = best_ ? best_->observables : std::vector<double>(c_.targets.targets.size(), std::nan(""));
+    step.elapsed_s = std::chrono::duration<double>(Clock::now() - start_).count();
+    history_.push_back(step);
+    if (o_.progress) {
+      std::ostringstream s;
+      s << "[" << step.point << "/" << c_.method.max_evaluations << "] " << (e.from_log ? "(log) " : "");
+      for (std::size_t k = 0; k < c_.space.parameters.size(); ++k)
+        s << c_.space.parameters[k].name << "=" << fmt(rec.parameters[k]) << " ";
+      if (e.ok()) {
+        s << "->";
+        for (std::size_t k = 0; k < c_.targets.targets.size(); ++k) {
+          const Target& t = c_.targets.targets[k];
+          const bool deg = t.observable.find("_deg") != std::string::npos || t.observable == "poisson_ratio";
+          s << " " << t.observable << "=" << (deg ? fmt(rec.observables[k]) : fmt(rec.observables[k] / 1e6) + "e6");
+        }
+        s << "  objective " << fmt(rec.objective) << (hit_ ? "  HIT" : "");
+      } else {
+        s << "-> " << rec.status << ": " << rec.message;
+      }
+      s << "  (" << fmt(rec.wall_time_s, 3) << " s)";
+      o_.progress(s.str());
+    }
+  }
+
+  const CampaignConfig& c_;
+  SuiteObjective& f_;
+  const CampaignRunOptions& o_;
+  Clock::time_point start_;
+  std::set<std::vector<double>> seen_;  // distinct points asked (physical values)
+  std::optional<EvaluationRecord> best_;
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> ok_points_;
+  std::vector<CampaignStep> history_;
+  int simulations_ = 0, from_log_ = 0, failures_ = 0, batches_ = 0;
+  bool hit_ = false, stop_ = false, exhausted_ = false;
+};
+
+// When the targets were not all hit: a linear model of the residuals around the best point
+// (least squares over its nearest successful neighbours) says, for each unmet target, which
+// way it would improve, whether a bound is in the way, and which other targets would get
+// worse on the way.
+std::vector<std::string> diagnose(const CampaignConfig& c, const CampaignResult& r,
+                                  const std::vector<std::pair<std::vector<double>, std::vector<double>>>& pts) {
+  std::vector<std::string> out;
+  const int n = c.space.size();
+  const int m = static_cast<int>(c.targets.targets.size());
+  const std::vector<double>& u0 = r.best_unit;
+  for (int j = 0; j < n; ++j) {
+    if (u0[j] <= 0.01) out.push_back("parameter " + c.space.parameters[j].name + " is at its lower bound");
+    if (u0[j] >= 0.99) out.push_back("parameter " + c.space.parameters[j].name + " is at its upper bound");
+  }
+  if (static_cast<int>(pts.size()) < n + 1) {
+    out.push_back("too few successful evaluations (" + std::to_string(pts.size()) +
+                  ") for a local model of the residuals");
+    return out;
+  }
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    double d = 0.0;
+    for (int j = 0; j < n; ++j) d += (pts[k].first[j] - u0[j]) * (pts[k].first[j] - u0[j]);
+    by_distance.emplace_back(d, k);
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  const int use = std::min<int>(static_cast<int>(pts.size()), 3 * n + 3);
+  Eigen::MatrixXd a(use, n + 1);
+  Eigen::MatrixXd b(use, m);
+  for (int row = 0; row < use; ++row) {
+    const auto& p = pts[by_distance[row].second];
+    a(row, 0) = 1.0;
+    for (int j = 0; j < n; ++j) a(row, j + 1) = p.first[j] - u0[j];
+    for (int i = 0; i < m; ++i) b(row, i) = p.second[i];
+  }
+  const Eigen::MatrixXd coef = a.completeOrthogonalDecomposition().solve(b);  // (n+1) x m
+  const Eigen::MatrixXd grad = coef.bottomRows(n);                             // d r_i / d u_j
+  const std::vector<double>& res = r.best.residuals;
+  for (int i : r.unmet) {
+    const std::string& ti = c.targets.targets[i].observable;
+    // Direction that reduces |r_i|, with the components that would leave the box removed.
+    Eigen::VectorXd d = -(res[i] > 0 ? 1.0 : -1.0) * grad.col(i);
+    std::vector<std::string> blocked;
+    for (int j = 0; j < n; ++j) {
+      if ((u0[j] <= 0.01 && d[j] < 0) || (u0[j] >= 0.99 && d[j] > 0)) {
+        blocked.push_back(c.space.parameters[j].name);
+        d[j] = 0.0;
+      }
+    }
+    const std::string way = res[i] > 0 ? "too high" : "too low";
+    if (d.norm() < 1e-9 * (1.0 + grad.col(i).norm())) {
+      std::string list;
+      for (const auto& s : blocked) list += (list.empty() ? "" : ", ") + s;
+      out.push_back("target " + ti + " is " + way + " and cannot improve within the bounds" +
+                    (list.empty() ? " (no parameter moves it)" : " (blocked by the bound of " + list + ")"));
+      continue;
+    }
+    if (!blocked.empty()) {
+      std::string list;
+      for (const auto& s : blocked) list += (list.empty() ? "" : ", ") + s;
+      out.push_back("target " + ti + " is " + way + "; the bound of " + list + " is in its way");
+    }
+    for (int k = 0; k < m; ++k) {
+      if (k == i) continue;
+      // d |r_k| along d: sign(r_k) grad_k . d (when r_k is near 0, any change hurts).
+      const double slope = grad.col(k).dot(d);
+      const double worse = std::abs(res[k]) < 0.1 ? std::abs(slope) : (res[k] > 0 ? 1.0 : -1.0) * slope;
+      if (worse > 0.1 * d.norm() * grad.col(i).norm() / std::max(1.0, static_cast<double>(m)))
+        out.push_back("targets " + ti + " and " + c.targets.targets[k].observable +
+                      " conflict: moving " + ti + " towards its value moves " +
+                      c.targets.targets[k].observable + " away from its own");
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(CampaignResult::Status s) {
+  switch (s) {
+    case CampaignResult::kHit: return "hit";
+    case CampaignResult::kNotReached: return "not_reached";
+    case CampaignResult::kFailed: return "failed";
+  }
+  return "?";
+}
+
+CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o) {
+  const auto t0 = Clock::now();
+  CampaignResult r;
+  r.method = c.method.name;
+  std::filesystem::create_directories(o.out_dir);
+  // Probe objective for the log's columns (the log must exist before the real objective).
+  SuiteObjective probe(c.material, c.space, c.targets, c.suite, nullptr);
+  EvaluationLog log(o.out_dir / "evaluations.csv", probe.parameter_columns(), probe.observable_columns(),
+                    o.resume, "campaign " + c.name + " (" + c.file.string() + ")");
+  SuiteObjective f(c.material, c.space, c.targets, c.suite, &log);
+  if (o.runner) f.set_runner(o.runner);
+  LocalRunner local;
+  r.cores = o.runner ? o.runner->cores() : local.cores();
+  Tracker tracker(c, f, o);
+  const std::vector<double> start = c.space.to_unit(c.start);
+  const int m = static_cast<int>(c.targets.targets.size());
+  const UnitBatch batch = [&](const std::vector<UnitPoint>& p) { return tracker.residuals(p); };
+  std::string method_message;
+  const std::string& name = c.method.name;
+  if (name == "surrogate") {
+    SurrogateSearchOptions so;
+    so.max_evaluations = c.method.max_evaluations;
+    so.hit_threshold = c.method.hit_threshold;
+    so.seed = c.method.seed;
+    so.initial_points = c.method.initial_points;
+    const SurrogateSearchResult s = surrogate_search(batch, m, start, so);
+    method_message = s.message;
+  } else if (name == "ceres_lm" || name == "ceres_dogleg") {
+    CeresSearchOptions co;
+    co.method = name == "ceres_lm" ? "levenberg_marquardt" : "dogleg";
+    co.max_iterations = c.method.max_evaluations;  // the budget stops it first
+    co.difference_step = c.method.difference_step;
+    co.should_stop = [&] { return tracker.should_stop(); };
+    const CeresSearchResult s = ceres_search(batch, m, start, co);
+    method_message = s.message;
+  } else {
+    NloptSearchOptions no;
+    no.method = name;
+    no.max_evaluations = c.method.max_evaluations;
+    no.initial_step = c.method.initial_step;
+    no.seed = c.method.seed;
+    no.xtol_rel = 1e-3;
+    no.should_stop = [&] { return tracker.should_stop(); };
+    const SearchResult s = nlopt_search([&](const UnitPoint& u) { return tracker.objective(u); }, start, no);
+    method_message = s.message;
+  }
+  tracker.fill(r);
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!r.has_best) {
+    r.status = CampaignResult::kFailed;
+    r.message = "no successful evaluation (" + method_message + ")";
+    return r;
+  }
+  for (int i = 0; i < m; ++i)
+    if (!(std::abs(r.best.residuals[i]) < c.method.hit_threshold)) r.unmet.push_back(i);
+  if (tracker.hit()) {
+    r.status = CampaignResult::kHit;
+    r.message = "every target hit after " + std::to_string(r.points) + " points (" + method_message + ")";
+  } else {
+    r.status = CampaignResult::kNotReached;
+    r.message = std::string(tracker.exhausted() ? "evaluation budget used up" : "the method stopped") +
+                " without hitting every target: the closest point is reported (" + method_message + ")";
+    r.diagnosis = diagnose(c, r, tracker.successes());
+  }
+  return r;
+}
+
+}  // namespace demcal::calibration

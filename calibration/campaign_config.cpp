@@ -1,0 +1,204 @@
+#include "calibration/campaign_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "experiments/biaxial/material_file.h"
+#include "experiments/scene/config_error.h"
+#include "experiments/scene/toml_reader.h"
+
+namespace demcal::calibration {
+
+namespace {
+
+using scene::TableReader;
+
+/// The optional keys of a [suite] table applied to `o` (a profile's options).
+void read_suite_keys(TableReader t, BiaxialSuiteOptions& o) {
+  if (t.has("pressures")) {
+    o.confining_pressures = t.numbers_or("pressures", {}, "Pa");
+    if (o.confining_pressures.size() < 2) t.fail("pressures", "at least two confining pressures are needed for an envelope");
+    for (double p : o.confining_pressures)
+      if (!(p > 0.0)) t.fail("pressures", "every confining pressure must be > 0 [Pa]");
+    std::set<double> unique(o.confining_pressures.begin(), o.confining_pressures.end());
+    if (unique.size() != o.confining_pressures.size()) t.fail("pressures", "a pressure is listed twice");
+  }
+  if (t.has("seeds")) {
+    const std::vector<int64_t> s = t.integers_or("seeds", {});
+    if (s.empty()) t.fail("seeds", "at least one seed is needed");
+    o.seeds.clear();
+    for (int64_t x : s) {
+      if (x < 0) t.fail("seeds", "seeds must be >= 0");
+      if (std::find(o.seeds.begin(), o.seeds.end(), static_cast<uint64_t>(x)) != o.seeds.end())
+        t.fail("seeds", "a seed is listed twice");
+      o.seeds.push_back(static_cast<uint64_t>(x));
+    }
+  }
+  if (auto v = t.maybe_number("width", "m")) {
+    if (!(*v > 0.0)) t.fail("width", "must be > 0 [m]");
+    o.specimen.width = *v;
+  }
+  if (auto v = t.maybe_number("height", "m")) {
+    if (!(*v > 0.0)) t.fail("height", "must be > 0 [m]");
+    o.specimen.height = *v;
+  }
+  if (auto v = t.maybe_number("compaction", "Pa")) {
+    if (!(*v > 0.0)) t.fail("compaction", "must be > 0 [Pa]");
+    o.specimen.compaction_stress = *v;
+  }
+  if (auto v = t.maybe_number("strain_rate", "1/s")) {
+    if (!(*v > 0.0)) t.fail("strain_rate", "must be > 0 [1/s]");
+    o.test.strain_rate = *v;
+  }
+  if (auto v = t.maybe_number("max_strain", "-")) {
+    if (!(*v > 0.0 && *v < 1.0)) t.fail("max_strain", "must be in (0, 1)");
+    o.test.max_axial_strain = *v;
+  }
+  if (auto v = t.maybe_number("post_peak_stop", "-")) {
+    if (!(*v >= 0.0 && *v < 1.0)) t.fail("post_peak_stop", "must be in [0, 1)");
+    o.test.post_peak_stop_fraction = *v;
+  }
+  if (auto v = t.maybe_number("dt", "s")) {
+    if (!(*v > 0.0)) t.fail("dt", "must be > 0 [s]");
+    o.test.dt = *v;
+  }
+  if (auto v = t.maybe_number("wall_friction", "-")) {
+    if (!(*v >= 0.0)) t.fail("wall_friction", "must be >= 0");
+    o.test.wall_friction = *v;
+  }
+  if (t.has("bond_after_confinement")) o.test.bond_after_confinement = t.boolean_or("bond_after_confinement", false);
+}
+
+void read_method_keys(TableReader t, MethodSettings& m) {
+  if (t.has("name")) m.name = t.choice("name", campaign_method_names());
+  if (auto v = t.maybe_integer("max_evaluations")) {
+    if (*v < 1) t.fail("max_evaluations", "must be >= 1");
+    m.max_evaluations = static_cast<int>(*v);
+  }
+  if (auto v = t.maybe_integer("seed")) {
+    if (*v < 0) t.fail("seed", "must be >= 0");
+    m.seed = static_cast<uint64_t>(*v);
+  }
+  if (auto v = t.maybe_number("hit_threshold", "-")) {
+    if (!(*v > 0.0)) t.fail("hit_threshold", "must be > 0");
+    m.hit_threshold = *v;
+  }
+  if (auto v = t.maybe_number("initial_step", "-")) {
+    if (!(*v > 0.0 && *v <= 1.0)) t.fail("initial_step", "must be in (0, 1] (unit cube)");
+    m.initial_step = *v;
+  }
+  if (auto v = t.maybe_number("difference_step", "-")) {
+    if (!(*v > 0.0 && *v <= 0.5)) t.fail("difference_step", "must be in (0, 0.5] (unit cube)");
+    m.difference_step = *v;
+  }
+  if (auto v = t.maybe_integer("initial_points")) {
+    if (*v < 0) t.fail("initial_points", "must be >= 0 (0 = automatic)");
+    m.initial_points = static_cast<int>(*v);
+  }
+  if (auto v = t.maybe_integer("levels")) {
+    if (*v < 2) t.fail("levels", "must be >= 2");
+    m.levels = static_cast<int>(*v);
+  }
+  if (auto v = t.maybe_integer("trajectories")) {
+    if (*v < 1) t.fail("trajectories", "must be >= 1");
+    m.trajectories = static_cast<int>(*v);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& campaign_method_names() {
+  static const std::vector<std::string> names = {"surrogate", "ceres_lm", "ceres_dogleg", "bobyqa",
+                                                 "neldermead", "cobyla",  "direct_l",     "crs2",
+                                                 "isres"};
+  return names;
+}
+
+CampaignConfig read_campaign_config(const std::filesystem::path& file, bool quick) {
+  scene::TomlDocument doc = scene::TomlDocument::parse_file(file);
+  TableReader root = doc.root();
+  CampaignConfig c;
+  c.file = file;
+  c.quick = quick;
+  const std::filesystem::path dir = file.parent_path();
+  c.name = root.string_or("name", file.stem().string());
+  c.material_file = dir / root.string("material");
+  c.targets_file = dir / root.string("targets");
+  c.material = biaxial::read_material_file(c.material_file);
+  c.targets = read_targets_file(c.targets_file);
+
+  std::vector<TableReader> params = root.tables("parameter");
+  if (params.empty()) root.fail("parameter", "at least one [[parameter]] is needed");
+  std::vector<std::optional<double>> starts;
+  for (TableReader p : params) {
+    Parameter x;
+    x.name = p.string("name");
+    const MaterialParameterInfo* info = find_material_parameter(x.name);
+    if (!info) {
+      std::string known;
+      for (const auto& k : material_parameter_names()) {
+        if (!known.empty()) known += ", ";
+        known += k.name;
+      }
+      p.fail("name", "'" + x.name + "' is not a material key (" + known + ")");
+    }
+    x.lower = p.number("lower", info->unit);
+    x.upper = p.number("upper", info->unit);
+    x.scaling = p.choice_or("scaling", "linear", {"linear", "log"}) == "log" ? Scaling::kLog : Scaling::kLinear;
+    if (!(x.lower < x.upper)) p.fail("upper", "must be > lower");
+    if (x.scaling == Scaling::kLog && !(x.lower > 0.0)) p.fail("lower", "must be > 0 with scaling = \"log\"");
+    for (const Parameter& q : c.space.parameters)
+      if (q.name == x.name) p.fail("name", "'" + x.name + "' is listed twice");
+    starts.push_back(p.maybe_number("start", info->unit));
+    c.space.parameters.push_back(x);
+  }
+  std::string why;
+  if (!c.space.IsValid(&why)) root.fail("parameter", why);
+  c.start = c.space.values_of(c.material);
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    if (starts[k]) c.start[k] = *starts[k];
+    const Parameter& x = c.space.parameters[k];
+    if (!(c.start[k] >= x.lower && c.start[k] <= x.upper))
+      params[k].fail(starts[k] ? "start" : "lower",
+                     "the start " + std::to_string(c.start[k]) + " (" +
+                         (starts[k] ? "given" : "the material's value") + ") is outside [lower, upper]");
+  }
+
+  // Suite: the profile (the quick preset may name another), then the overrides.
+  std::optional<TableReader> suite = root.maybe_table("suite");
+  std::optional<TableReader> qt = root.maybe_table("quick");
+  std::optional<TableReader> qsuite, qmethod;
+  if (qt) {
+    qsuite = qt->maybe_table("suite");
+    qmethod = qt->maybe_table("method");
+  }
+  const std::vector<std::string> profiles = {"fast", "paper"};
+  std::string profile = suite ? suite->choice_or("profile", "fast", profiles) : "fast";
+  std::string quick_profile = profile;
+  if (qsuite && qsuite->has("profile")) quick_profile = qsuite->choice("profile", profiles);
+  auto options_of = [](const std::string& name) {
+    return suite_profile(name == "paper" ? SuiteProfile::kPaper : SuiteProfile::kFast);
+  };
+  BiaxialSuiteOptions full = options_of(profile);
+  if (suite) read_suite_keys(*suite, full);
+  // The quick preset: [suite] applied to the quick profile, then [quick.suite]. Both are always
+  // read, so that a mistake in the preset is reported without --quick too.
+  BiaxialSuiteOptions reduced = options_of(quick_profile);
+  if (suite) read_suite_keys(*suite, reduced);
+  if (qsuite) read_suite_keys(*qsuite, reduced);
+  c.profile = quick ? quick_profile : profile;
+  c.suite = quick ? reduced : full;
+
+  MethodSettings method;
+  if (std::optional<TableReader> m = root.maybe_table("method")) read_method_keys(*m, method);
+  MethodSettings quick_method = method;
+  if (qmethod) read_method_keys(*qmethod, quick_method);
+  c.method = quick ? quick_method : method;
+
+  doc.check_all_read();
+  c.resolved = doc.resolved();
+  return c;
+}
+
+}  // namespace demcal::calibration

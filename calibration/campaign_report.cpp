@@ -1,0 +1,212 @@
+#include "calibration/campaign_report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "calibration/suite_report.h"
+#include "demcal_version.h"
+#include "experiments/biaxial/material_file.h"
+#include "experiments/scene/output_files.h"
+
+namespace demcal::calibration {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+
+std::string unit_of(const std::string& observable) {
+  std::string u;
+  is_observable(observable, &u);
+  return u;
+}
+
+/// A value for people: stresses in MPa, the rest as they are.
+std::string human(double v, const std::string& unit) {
+  std::ostringstream s;
+  if (!std::isfinite(v)) return "n/a";
+  if (unit == "Pa") {
+    s.precision(4);
+    s << v / 1e6 << " MPa";
+  } else {
+    s.precision(5);
+    s << v << (unit == "deg" ? " deg" : unit == "-" ? "" : " " + unit);
+  }
+  return s.str();
+}
+
+std::string history_csv(const CampaignConfig& c, const CampaignResult& r) {
+  std::string out = "point[-],simulations[-],log_index[-],objective[-],best_objective[-]";
+  for (const Target& t : c.targets.targets) {
+    const std::string u = unit_of(t.observable);
+    out += ",best_";
+    out += t.observable;
+    out += "[" + u + "]";
+  }
+  for (const Target& t : c.targets.targets) {
+    const std::string u = unit_of(t.observable);
+    out += ",error_";
+    out += t.observable;
+    out += "[" + u + "]";
+  }
+  out += ",elapsed[s]\n";
+  for (const CampaignStep& s : r.history) {
+    scene::append_number(out, s.point);
+    out += ',';
+    scene::append_number(out, s.simulations);
+    out += ',';
+    scene::append_number(out, s.log_index);
+    out += ',';
+    scene::append_number(out, s.objective);
+    out += ',';
+    scene::append_number(out, s.best_objective);
+    for (double v : s.best_observables) {
+      out += ',';
+      scene::append_number(out, v);
+    }
+    for (std::size_t k = 0; k < c.targets.targets.size(); ++k) {
+      out += ',';
+      scene::append_number(out, std::abs(s.best_observables[k] - c.targets.targets[k].value));
+    }
+    out += ',';
+    scene::append_number(out, s.elapsed_s);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string report_md(const CampaignConfig& c, const CampaignResult& r, const CampaignReportInfo& info) {
+  std::ostringstream s;
+  s << "# Calibration campaign " << c.name << "\n\n";
+  s << "- configuration: `" << c.file.string() << "`" << (c.quick ? " (quick preset)" : "") << "\n";
+  if (!info.command_line.empty()) s << "- command: `" << info.command_line << "`\n";
+  s << "- method: " << r.method << "; status: **" << to_string(r.status) << "**: " << r.message << "\n";
+  s << "- simulations: " << r.points << " (" << r.simulations << " run now, " << r.from_log
+    << " from the log, " << r.failures << " failed), " << r.batches << " batches, wall time "
+    << std::round(r.wall_time_s) << " s on " << r.cores << " cores" << (info.mpi_ranks > 1 ? " over " + std::to_string(info.mpi_ranks) + " MPI ranks" : "") << "\n";
+  s << "- suite: profile " << c.profile << ", pressures";
+  for (double p : c.suite.confining_pressures) s << " " << p / 1e6;
+  s << " MPa, seeds";
+  for (auto x : c.suite.seeds) s << " " << x;
+  s << ", specimen " << c.suite.specimen.width << " m x " << c.suite.specimen.height << " m\n\n";
+  s << "## Targets\n\n| observable | target | tolerance | achieved | residual | hit |\n|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < c.targets.targets.size(); ++k) {
+    const Target& t = c.targets.targets[k];
+    const std::string u = unit_of(t.observable);
+    const double a = r.has_best ? r.best.observables[k] : std::nan("");
+    const double res = r.has_best ? r.best.residuals[k] : std::nan("");
+    s << "| " << t.observable << " | " << human(t.value, u) << " | " << human(t.tolerance, u) << " | "
+      << human(a, u) << " | " << human(res, "-") << " | "
+      << (std::abs(res) < c.method.hit_threshold ? "yes" : "no") << " |\n";
+  }
+  s << "\n## Parameters\n\n| parameter | unit | lower | upper | scaling | start | calibrated |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < c.space.parameters.size(); ++k) {
+    const Parameter& p = c.space.parameters[k];
+    s << "| " << p.name << " | " << find_material_parameter(p.name)->unit << " | " << p.lower << " | " << p.upper
+      << " | " << to_string(p.scaling) << " | " << c.start[k] << " | "
+      << (r.has_best ? std::to_string(r.best.parameters[k]) : std::string("n/a")) << " |\n";
+  }
+  if (!r.diagnosis.empty()) {
+    s << "\n## Why the targets were not all reached\n\n";
+    for (const auto& d : r.diagnosis) s << "- " << d << "\n";
+  }
+  s << "\n## Convergence\n\n![convergence](convergence.png)\n\n![path](path.png)\n\n";
+  s << "Files: `calibrated_material.toml`, `evaluations.csv` (every simulation), `history.csv` "
+       "(best so far), `summary.json`, `config.json`.\n";
+  return s.str();
+}
+
+}  // namespace
+
+ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, const CampaignReportInfo& info) {
+  ojson j;
+  j["version"] = DEMCAL_VERSION;
+  j["campaign"] = c.name;
+  j["config"] = c.file.string();
+  j["quick"] = c.quick;
+  j["method"] = r.method;
+  j["status"] = to_string(r.status);
+  j["message"] = r.message;
+  ojson targets = ojson::array();
+  ojson achieved = ojson::object();
+  for (std::size_t k = 0; k < c.targets.targets.size(); ++k) {
+    const Target& t = c.targets.targets[k];
+    const double a = r.has_best ? r.best.observables[k] : std::nan("");
+    const double res = r.has_best ? r.best.residuals[k] : std::nan("");
+    targets.push_back({{"observable", t.observable},
+                       {"unit", unit_of(t.observable)},
+                       {"value", t.value},
+                       {"tolerance", t.tolerance},
+                       {"weight", t.weight},
+                       {"achieved", number(a)},
+                       {"residual", number(res)},
+                       {"hit", std::abs(res) < c.method.hit_threshold}});
+    achieved[t.observable] = number(a);
+  }
+  j["targets"] = targets;
+  j["achieved"] = achieved;
+  ojson params = ojson::array();
+  for (std::size_t k = 0; k < c.space.parameters.size(); ++k) {
+    const Parameter& p = c.space.parameters[k];
+    params.push_back({{"name", p.name},
+                      {"unit", find_material_parameter(p.name)->unit},
+                      {"lower", p.lower},
+                      {"upper", p.upper},
+                      {"scaling", to_string(p.scaling)},
+                      {"start", c.start[k]},
+                      {"calibrated", r.has_best ? number(r.best.parameters[k]) : ojson(nullptr)}});
+  }
+  j["parameters"] = params;
+  j["simulations"] = r.points;
+  j["simulations_run"] = r.simulations;
+  j["from_log"] = r.from_log;
+  j["failures"] = r.failures;
+  j["batches"] = r.batches;
+  j["wall_time_s"] = r.wall_time_s;
+  j["cores"] = r.cores;
+  j["mpi_ranks"] = info.mpi_ranks;
+  ojson unmet = ojson::array();
+  for (int i : r.unmet) unmet.push_back(c.targets.targets[i].observable);
+  j["unmet"] = unmet;
+  j["diagnosis"] = r.diagnosis;
+  j["hit_threshold"] = c.method.hit_threshold;
+  j["suite"] = {{"profile", c.profile}, {"options", suite_options_json(c.suite)}};
+  j["files"] = {{"calibrated_material", "calibrated_material.toml"},
+                {"evaluations", "evaluations.csv"},
+                {"history", "history.csv"},
+                {"report", "report.md"},
+                {"config", "config.json"}};
+  j["units"] = {{"wall_time_s", "s"}, {"targets.value", "unit of the observable"},
+                {"parameters.calibrated", "unit of the parameter"}, {"residual", "- (tolerances)"}};
+  return j;
+}
+
+void write_campaign_outputs(const CampaignConfig& c, const CampaignResult& r, const CampaignReportInfo& info,
+                            const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  if (r.has_best) {
+    biaxial::DemMaterial m = c.space.apply(c.material, r.best.parameters);
+    std::ostringstream header;
+    header << "Calibrated by demcal " << DEMCAL_VERSION << " (campaign " << c.name << ", method " << r.method
+           << ", " << r.points << " simulations): " << to_string(r.status) << ".\n";
+    for (std::size_t k = 0; k < c.targets.targets.size(); ++k) {
+      const Target& t = c.targets.targets[k];
+      const std::string u = unit_of(t.observable);
+      header << t.observable << ": target " << human(t.value, u) << " +- " << human(t.tolerance, u) << ", achieved "
+             << human(r.best.observables[k], u) << "\n";
+    }
+    header << "Suite: profile " << c.profile << ", seeds";
+    for (auto s : c.suite.seeds) header << " " << s;
+    header << "; start material " << c.material_file.string();
+    std::ostringstream text;
+    biaxial::write_material(m, text, header.str());
+    scene::write_file_atomically(dir / "calibrated_material.toml", text.str());
+  }
+  scene::write_file_atomically(dir / "history.csv", history_csv(c, r));
+  scene::write_file_atomically(dir / "summary.json", campaign_summary_json(c, r, info).dump(2) + "\n");
+  scene::write_file_atomically(dir / "config.json", c.resolved.dump(2) + "\n");
+  scene::write_file_atomically(dir / "report.md", report_md(c, r, info));
+}
+
+}  // namespace demcal::calibration

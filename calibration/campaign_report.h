@@ -1,0 +1,50 @@
+// The outputs of a calibration campaign (campaign.h), in its output folder:
+//
+//   calibrated_material.toml  the best point's material, a file `demcal biaxial` reads as it
+//                             is (experiments/biaxial/material_file.h), with the targets and
+//                             the achieved values in its header comment
+//   evaluations.csv           one row per simulation, appended as each completes
+//                             (evaluation_log.h; written during the campaign)
+//   history.csv               the best-so-far after each distinct point: point[-],
+//                             simulations[-], log_index[-], objective[-], best_objective[-],
+//                             best_<observable>[unit], error_<observable>[unit] (|best -
+//                             target|), elapsed[s]
+//   summary.json              see below
+//   config.json               the resolved configuration (every key with the value used)
+//   report.md                 a summary a person can read, with the figures
+//   convergence.png, path.png figures (reports/calibration/plot_calibration.py)
+//
+// summary.json (SI units; "units" repeats them):
+//   version, campaign, config, quick, method, status ("hit", "not_reached", "failed"),
+//   message, targets [{observable, unit, value, tolerance, weight, achieved, residual, hit}],
+//   achieved {observable: value}, parameters [{name, unit, lower, upper, scaling, start,
+//   calibrated}], simulations (distinct points behind the result, including those a resumed
+//   campaign took from its log), simulations_run (run by this process), from_log, failures,
+//   batches, wall_time_s (this process), cores, mpi_ranks, unmet [observable],
+//   diagnosis [text], suite {profile, options}, files {...}
+// Every file is written whole under a temporary name and renamed.
+#pragma once
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "calibration/campaign.h"
+#include "calibration/campaign_config.h"
+
+namespace demcal::calibration {
+
+struct CampaignReportInfo {
+  int mpi_ranks = 1;
+  std::string command_line;  ///< as run, for report.md
+};
+
+nlohmann::ordered_json campaign_summary_json(const CampaignConfig& config, const CampaignResult& result,
+                                             const CampaignReportInfo& info);
+
+/// Writes every file above except evaluations.csv and the figures. Throws std::runtime_error
+/// when a file cannot be written.
+void write_campaign_outputs(const CampaignConfig& config, const CampaignResult& result,
+                            const CampaignReportInfo& info, const std::filesystem::path& dir);
+
+}  // namespace demcal::calibration
