@@ -11,6 +11,7 @@
 #include "analyze_command.h"
 #include "biaxial_command.h"
 #include "calibrate_command.h"
+#include "sensitivity_command.h"
 #include "mohr_coulomb_command.h"
 #include "run_command.h"
 
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   demcal::cli::CalibrateArguments calibrate_args, pipeline_args;
   CLI::App* calibrate = demcal::cli::add_calibrate_command(app, calibrate_args);
   CLI::App* pipeline = demcal::cli::add_pipeline_command(app, pipeline_args);
+  demcal::cli::SensitivityArguments sensitivity_args;
+  CLI::App* sensitivity = demcal::cli::add_sensitivity_command(app, sensitivity_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,6 +55,8 @@ int main(int argc, char** argv) {
   }
   if (calibrate->parsed()) return demcal::cli::run_calibrate_command(calibrate_args, *mpi, std::cout, std::cerr);
   if (pipeline->parsed()) return demcal::cli::run_pipeline_command(pipeline_args, *mpi, std::cout, std::cerr);
+  if (sensitivity->parsed())
+    return demcal::cli::run_sensitivity_command(sensitivity_args, *mpi, std::cout, std::cerr);
   // The other commands are not distributed: rank 0 runs them alone.
   if (mpi->rank() > 0) return demcal::cli::kExitOk;
   if (analyze->parsed()) return demcal::cli::run_analyze_command(analyze_args, std::cout, std::cerr);

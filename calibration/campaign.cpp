@@ -185,39 +185,54 @@ std::vector<std::string> diagnose(const CampaignConfig& c, const CampaignResult&
   const Eigen::MatrixXd coef = a.completeOrthogonalDecomposition().solve(b);  // (n+1) x m
   const Eigen::MatrixXd grad = coef.bottomRows(n);                             // d r_i / d u_j
   const std::vector<double>& res = r.best.residuals;
+  const double hit = c.method.hit_threshold;
+  // Where the linear model puts the solution of a set of targets (least squares, then clamped
+  // into the cube), and the model's residuals there.
+  auto solve = [&](const std::vector<int>& rows) {
+    Eigen::MatrixXd g(rows.size(), n);
+    Eigen::VectorXd rhs(rows.size());
+    for (std::size_t q = 0; q < rows.size(); ++q) {
+      g.row(q) = grad.col(rows[q]).transpose();
+      rhs[q] = -res[rows[q]];
+    }
+    Eigen::VectorXd step = g.completeOrthogonalDecomposition().solve(rhs);
+    for (int k = 0; k < n; ++k) step[k] = std::clamp(u0[k] + step[k], 0.0, 1.0) - u0[k];
+    std::vector<double> predicted(m);
+    for (int q = 0; q < m; ++q) predicted[q] = res[q] + grad.col(q).dot(step);
+    return predicted;
+  };
+  std::vector<int> all(m);
+  for (int q = 0; q < m; ++q) all[q] = q;
+  const std::vector<double> joint = solve(all);
+  bool joint_ok = true;
+  for (double x : joint) joint_ok = joint_ok && std::abs(x) < hit;
+  if (joint_ok) {
+    out.push_back("a linear model of the residuals around the closest point (" + std::to_string(use) +
+                  " nearest runs) puts a point hitting every target inside the bounds: the targets do not "
+                  "conflict; the search ran out of budget, or the suite's noise at this scale hides the last "
+                  "step (more evaluations, a larger specimen or more seeds)");
+    return out;
+  }
   for (int i : r.unmet) {
     const std::string& ti = c.targets.targets[i].observable;
-    // Direction that reduces |r_i|, with the components that would leave the box removed.
-    Eigen::VectorXd d = -(res[i] > 0 ? 1.0 : -1.0) * grad.col(i);
-    std::vector<std::string> blocked;
-    for (int j = 0; j < n; ++j) {
-      if ((u0[j] <= 0.01 && d[j] < 0) || (u0[j] >= 0.99 && d[j] > 0)) {
-        blocked.push_back(c.space.parameters[j].name);
-        d[j] = 0.0;
-      }
-    }
     const std::string way = res[i] > 0 ? "too high" : "too low";
-    if (d.norm() < 1e-9 * (1.0 + grad.col(i).norm())) {
+    const std::vector<double> alone = solve({i});
+    if (!(std::abs(alone[i]) < hit)) {
       std::string list;
-      for (const auto& s : blocked) list += (list.empty() ? "" : ", ") + s;
-      out.push_back("target " + ti + " is " + way + " and cannot improve within the bounds" +
-                    (list.empty() ? " (no parameter moves it)" : " (blocked by the bound of " + list + ")"));
+      for (int k = 0; k < n; ++k) {
+        const double g = grad(k, i) * (res[i] > 0 ? -1.0 : 1.0);  // the way that helps
+        if ((u0[k] <= 0.01 && g < 0) || (u0[k] >= 0.99 && g > 0)) list += (list.empty() ? "" : ", ") + c.space.parameters[k].name;
+      }
+      out.push_back("target " + ti + " is " + way + " and out of reach within the bounds even alone" +
+                    (list.empty() ? std::string(" (the parameters move it too little)") : " (the bound of " + list + " is in the way)"));
       continue;
-    }
-    if (!blocked.empty()) {
-      std::string list;
-      for (const auto& s : blocked) list += (list.empty() ? "" : ", ") + s;
-      out.push_back("target " + ti + " is " + way + "; the bound of " + list + " is in its way");
     }
     for (int k = 0; k < m; ++k) {
       if (k == i) continue;
-      // d |r_k| along d: sign(r_k) grad_k . d (when r_k is near 0, any change hurts).
-      const double slope = grad.col(k).dot(d);
-      const double worse = std::abs(res[k]) < 0.1 ? std::abs(slope) : (res[k] > 0 ? 1.0 : -1.0) * slope;
-      if (worse > 0.1 * d.norm() * grad.col(i).norm() / std::max(1.0, static_cast<double>(m)))
-        out.push_back("targets " + ti + " and " + c.targets.targets[k].observable +
-                      " conflict: moving " + ti + " towards its value moves " +
-                      c.targets.targets[k].observable + " away from its own");
+      if (!(std::abs(alone[k]) < hit))
+        out.push_back("targets " + ti + " and " + c.targets.targets[k].observable + " conflict: where " + ti +
+                      " is hit, " + c.targets.targets[k].observable + " is off by " +
+                      std::to_string(std::abs(alone[k])) + " tolerances (linear model within the bounds)");
     }
   }
   return out;

@@ -196,6 +196,15 @@ CampaignConfig read_campaign_config(const std::filesystem::path& file, bool quic
   if (qmethod) read_method_keys(*qmethod, quick_method);
   c.method = quick ? quick_method : method;
 
+  if (std::optional<TableReader> st = root.maybe_table("sensitivity")) {
+    c.sensitivity_observables = st->strings_or("observables", {});
+    for (const std::string& o : c.sensitivity_observables) {
+      if (!is_observable(o)) st->fail("observables", "'" + o + "' is not an observable (calibration/targets.h)");
+      for (const Target& t : c.targets.targets)
+        if (t.observable == o) st->fail("observables", "'" + o + "' is already a target");
+    }
+  }
+
   doc.check_all_read();
   c.resolved = doc.resolved();
   return c;

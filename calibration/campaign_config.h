@@ -41,6 +41,9 @@
 //   levels = 4                              # sensitivity: OAT levels and Morris grid levels
 //   trajectories = 4                        # sensitivity: Morris trajectories
 //
+//   [sensitivity]                           # demcal sensitivity only (optional)
+//   observables = ["youngs_modulus"]        # observed besides the targets' (targets.h names)
+//
 //   [quick]                                 # the preset that --quick selects: any key of
 //   suite = { width = 4000.0, height = 8000.0 }   # [suite] and [method] given here
 //   method = { max_evaluations = 12 }             # replaces the one above
@@ -96,6 +99,7 @@ struct CampaignConfig {
   std::string profile = "fast";
   BiaxialSuiteOptions suite;            ///< jobs left automatic (the campaign sets it)
   MethodSettings method;
+  std::vector<std::string> sensitivity_observables;  ///< besides the targets' ([sensitivity])
   nlohmann::ordered_json resolved;      ///< every key with the value used, for the report
 };
 

@@ -278,3 +278,37 @@ TEST_CASE("mpirun -np 2 demcal calibrate gives the result of a local run", "[cal
   };
   CHECK(rows(dir / "mpi" / "evaluations.csv") == rows(dir / "local" / "evaluations.csv"));
 }
+
+TEST_CASE("demcal sensitivity: sweeps, Morris effects and identifiability of a small campaign",
+          "[calibration][campaign][slow]") {
+  const auto dir = scene_tmp_dir("sensitivity_cli");
+  const auto targets = dir / "targets.toml";
+  write_text(targets, targets_file(10.5e6, 18.6, 1e5, 0.1));
+  const auto file = dir / "campaign.toml";
+  write_text(file, tiny_campaign(targets.string(), "surrogate", 5,
+                                 "levels = 3\ntrajectories = 1\n[sensitivity]\nobservables = [\"youngs_modulus\"]\n"));
+  const auto out = dir / "out";
+  REQUIRE(run_demcal("sensitivity '" + file.string() + "' --quiet --no-figures --out '" + out.string() + "'") == 0);
+  for (const char* f : {"evaluations.csv", "oat.csv", "morris.csv", "morris_runs.csv", "identifiability.csv",
+                        "summary.json", "report.md"})
+    CHECK(std::filesystem::exists(out / f));
+  const auto j = nlohmann::json::parse(read_text(out / "summary.json"));
+  CHECK(j["observables"].size() == 3);
+  CHECK(j["parameters"].size() == 2);
+  // OAT: 2 parameters x 3 levels (the centre counted once per parameter); Morris: 1 x 3 points;
+  // repeated points are simulated once.
+  CHECK(j["simulations"].get<int>() <= 2 * 3 + 3);
+  CHECK(j["simulations"].get<int>() >= 5);
+  // The Morris table has one row per (parameter, observable), with a finite mu*.
+  std::vector<std::string> rows;
+  for (const auto& l : read_lines(out / "morris.csv"))
+    if (!l.empty() && l[0] != '#') rows.push_back(l);
+  REQUIRE(rows.size() == 1 + 2 * 3);
+  CHECK(rows[0].find("mu_star[") != std::string::npos);
+  for (std::size_t k = 1; k < rows.size(); ++k) CHECK(rows[k].find(",nan,nan") == std::string::npos);
+  // A resumed study runs nothing new.
+  const int before = static_cast<int>(read_lines(out / "evaluations.csv").size());
+  REQUIRE(run_demcal("sensitivity '" + file.string() + "' --quiet --no-figures --resume --out '" + out.string() + "'") == 0);
+  CHECK(static_cast<int>(read_lines(out / "evaluations.csv").size()) == before);
+  CHECK(run_demcal("sensitivity '" + file.string() + "' --quiet --no-figures --out '" + out.string() + "'") == 2);
+}
