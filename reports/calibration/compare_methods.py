@@ -11,6 +11,7 @@ OUT_DIR/comparison.md (Markdown table), OUT_DIR/comparison.csv and OUT_DIR/compa
 """
 import csv
 import json
+import re
 import math
 import os
 import sys
@@ -49,8 +50,8 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     out, methods = argv[1], argv[2:]
-    lines = ["| method | simulations to hit | wall time to hit [s] | simulations run | failed | best |c - target| [MPa] "
-             "| best |phi - target| [deg] | calibrated parameters |", "|---|---|---|---|---|---|---|---|"]
+    lines = ["| method | simulations to hit | wall time to hit [s] | simulations run | wall time [s] | failed | best |c - target| [MPa] "
+             "| best |phi - target| [deg] | calibrated parameters |", "|---|---|---|---|---|---|---|---|---|"]
     table = []
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for m in methods:
@@ -59,14 +60,24 @@ def main(argv):
             lines.append("| %s | (no result) | | | | | | |" % m)
             continue
         s, steps, hit = study(d)
+        # A campaign continued with --resume rewrites history.csv with its own (near zero)
+        # elapsed times; the first run's wall time is in OUT_DIR/<method>.log ("... in N s").
+        wall = s["wall_time_s"]
+        logfile = os.path.join(out, m + ".log")
+        if os.path.exists(logfile):
+            found = re.findall(r"after (\d+) simulations \((\d+) run.* in (\d+) s", open(logfile).read())
+            if found and int(found[-1][1]) > 0:
+                wall = float(found[-1][2])
+        if hit and steps and steps[-1][3] < 1.0 and hit[0] == steps[-1][0]:
+            hit = (hit[0], hit[1], hit[2], wall)  # hit at the last point: its time is the run's
         best = steps[-1] if steps else None
         errs = {t["observable"]: abs(t["achieved"] - t["value"]) if t["achieved"] is not None else math.nan
                 for t in s["targets"]}
         params = ", ".join("%s = %.4g" % (p["name"].split(".")[-1], p["calibrated"]) for p in s["parameters"]
                            if p["calibrated"] is not None)
-        lines.append("| %s | %s | %s | %d | %d | %.3f | %.3f | %s |" % (
+        lines.append("| %s | %s | %s | %d | %.0f | %d | %.3f | %.3f | %s |" % (
             m, str(hit[0]) if hit else "not hit (%d)" % s["simulations"], "%.0f" % hit[3] if hit else "-",
-            s["simulations"], s["failures"], errs.get("cohesion", math.nan) / 1e6,
+            s["simulations"], wall, s["failures"], errs.get("cohesion", math.nan) / 1e6,
             errs.get("friction_angle_deg", math.nan), params))
         table.append([m, hit[0] if hit else "", "%.1f" % hit[3] if hit else "", s["simulations"], s["failures"],
                       errs.get("cohesion", math.nan), errs.get("friction_angle_deg", math.nan)])
