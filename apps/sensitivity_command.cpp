@@ -33,8 +33,20 @@ TargetSet observed(const CampaignConfig& c) {
   return t;
 }
 
+/// The half-width of a parameter moved alone (the others fixed) before the targets leave
+/// their tolerance: 1 / |J e_j| (unit-cube units; inf when it moves no target).
+std::vector<double> alone_half_widths(const Eigen::MatrixXd& j) {
+  std::vector<double> w;
+  for (int k = 0; k < j.cols(); ++k) {
+    const double g = j.col(k).norm();
+    w.push_back(g > 0.0 && std::isfinite(g) ? 1.0 / g : HUGE_VAL);
+  }
+  return w;
+}
+
 std::string report(const CampaignConfig& c, const SensitivityResult& s, const Identifiability& id,
-                   const std::vector<std::string>& outputs, const std::string& centre_from) {
+                   const std::vector<double>& alone, const std::vector<std::string>& outputs,
+                   const std::string& centre_from) {
   std::ostringstream r;
   r << "# Sensitivity of " << c.name << "\n\n- configuration: `" << c.file.string() << "`"
     << (c.quick ? " (quick preset)" : "") << "\n- centre: " << centre_from << "\n- " << s.evaluations
@@ -47,13 +59,16 @@ std::string report(const CampaignConfig& c, const SensitivityResult& s, const Id
       r << "| " << c.space.parameters[j].name << " | " << outputs[k] << " | " << e.mu_star << " | " << e.sigma
         << " | " << e.mu_star_normalised << " |\n";
     }
-  r << "\n## Identifiability by the targets\n\n" << id.message << "\n\n| parameter | 1-sigma half-width [unit cube] | constrained | null-space share |\n|---|---|---|---|\n";
+  r << "\n## Identifiability by the targets\n\n" << id.message << "\n\n| parameter | 1-sigma half-width [unit cube] | constrained | null-space share | half-width alone [unit cube] |\n|---|---|---|---|---|\n";
   for (int j = 0; j < id.parameters; ++j)
     r << "| " << c.space.parameters[j].name << " | " << id.parameter[j].half_width_unit << " | "
-      << (id.parameter[j].constrained ? "yes" : "no") << " | " << id.parameter[j].null_space_share << " |\n";
+      << (id.parameter[j].constrained ? "yes" : "no") << " | " << id.parameter[j].null_space_share << " | "
+      << alone[j] << " |\n";
   r << "\nThe half-width is the range of the parameter (in units of its bounds' range) over which the targets "
        "stay within one tolerance, from the linearised residuals at the centre: a parameter with a half-width "
-       "of 0.25 or more (or in the null space) is not fixed by the targets.\n\n"
+       "of 0.25 or more (or in the null space) is not fixed by the targets. \"Alone\" is the same for a parameter "
+       "calibrated with all the others fixed (1 / |d r / d u_j|): a small value there and a large one in the "
+       "first column means the targets fix it only once the others are fixed.\n\n"
        "![tornado](tornado.png)\n\n![morris](morris.png)\n\n![oat](oat.png)\n\n![identifiability](identifiability.png)\n";
   return r.str();
 }
@@ -164,6 +179,7 @@ int run_sensitivity_command(const SensitivityArguments& a, const MpiSession& mpi
   const JacobianEstimate jac = jacobian_from_oat(s.oat, s.oat_values, m, scales);
   const int nt = static_cast<int>(c.targets.targets.size());
   const Identifiability id = identifiability(jac.jacobian.topRows(nt));
+  const std::vector<double> alone = alone_half_widths(jac.jacobian.topRows(nt));
   std::vector<LogColumn> cols = probe.observable_columns();
   const SensitivityColumns columns = sensitivity_columns(c.space, cols);
   std::vector<std::string> names;
@@ -192,11 +208,12 @@ int run_sensitivity_command(const SensitivityArguments& a, const MpiSession& mpi
       ps.push_back({{"name", c.space.parameters[jj].name},
                     {"half_width_unit", std::isfinite(id.parameter[jj].half_width_unit) ? ojson(id.parameter[jj].half_width_unit) : ojson(nullptr)},
                     {"constrained", id.parameter[jj].constrained},
-                    {"null_space_share", id.parameter[jj].null_space_share}});
+                    {"null_space_share", id.parameter[jj].null_space_share},
+                    {"half_width_alone_unit", std::isfinite(alone[jj]) ? ojson(alone[jj]) : ojson(nullptr)}});
     j["parameters"] = ps;
     j["observables"] = names;
     scene::write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
-    scene::write_file_atomically(dir / "report.md", report(c, s, id, names, centre_from));
+    scene::write_file_atomically(dir / "report.md", report(c, s, id, alone, names, centre_from));
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitError;
@@ -205,7 +222,8 @@ int run_sensitivity_command(const SensitivityArguments& a, const MpiSession& mpi
   out << s.BriefReport() << "\n" << id.message << "\n";
   for (int jj = 0; jj < c.space.size(); ++jj)
     out << "  " << c.space.parameters[jj].name << ": half-width " << id.parameter[jj].half_width_unit
-        << " of its range, " << (id.parameter[jj].constrained ? "constrained" : "NOT constrained") << " by the targets\n";
+        << " of its range, " << (id.parameter[jj].constrained ? "constrained" : "NOT constrained")
+        << " by the targets (alone, the others fixed: " << alone[jj] << ")\n";
   out << "outputs: " << dir.string() << "/ (morris.csv, oat.csv, identifiability.csv, report.md)\n";
   return s.status == SensitivityStatus::kFailed ? kExitRunFailed : kExitOk;
 }
