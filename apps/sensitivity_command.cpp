@@ -17,6 +17,7 @@
 #include "experiments/scene/config_error.h"
 #include "experiments/scene/output_files.h"
 #include "figure_script.h"
+#include "experiments/scene/json_number.h"
 
 namespace demcal::cli {
 
@@ -202,14 +203,14 @@ int run_sensitivity_command(const SensitivityArguments& a, const MpiSession& mpi
     j["wall_time_s"] = s.wall_time_s;
     j["jacobian_ok"] = jac.ok;
     j["jacobian_message"] = jac.message;
-    j["identifiability"] = {{"message", id.message}, {"rank", id.rank}, {"condition_number", std::isfinite(id.condition_number) ? ojson(id.condition_number) : ojson(nullptr)}};
+    j["identifiability"] = {{"message", id.message}, {"rank", id.rank}, {"condition_number", scene::json_number(id.condition_number)}};
     ojson ps = ojson::array();
     for (int jj = 0; jj < c.space.size(); ++jj)
       ps.push_back({{"name", c.space.parameters[jj].name},
-                    {"half_width_unit", std::isfinite(id.parameter[jj].half_width_unit) ? ojson(id.parameter[jj].half_width_unit) : ojson(nullptr)},
+                    {"half_width_unit", scene::json_number(id.parameter[jj].half_width_unit)},
                     {"constrained", id.parameter[jj].constrained},
                     {"null_space_share", id.parameter[jj].null_space_share},
-                    {"half_width_alone_unit", std::isfinite(alone[jj]) ? ojson(alone[jj]) : ojson(nullptr)}});
+                    {"half_width_alone_unit", scene::json_number(alone[jj])}});
     j["parameters"] = ps;
     j["observables"] = names;
     scene::write_file_atomically(dir / "summary.json", j.dump(2) + "\n");

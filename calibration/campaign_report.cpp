@@ -7,6 +7,7 @@
 #include "demcal_version.h"
 #include "experiments/biaxial/material_file.h"
 #include "experiments/scene/output_files.h"
+#include "experiments/scene/json_number.h"
 
 namespace demcal::calibration {
 
@@ -14,7 +15,7 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+using scene::json_number;
 
 std::string unit_of(const std::string& observable) {
   std::string u;
@@ -139,10 +140,10 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
                        {"value", t.value},
                        {"tolerance", t.tolerance},
                        {"weight", t.weight},
-                       {"achieved", number(a)},
-                       {"residual", number(res)},
+                       {"achieved", json_number(a)},
+                       {"residual", json_number(res)},
                        {"hit", std::abs(res) < c.method.hit_threshold}});
-    achieved[t.observable] = number(a);
+    achieved[t.observable] = json_number(a);
   }
   j["targets"] = targets;
   j["achieved"] = achieved;
@@ -155,7 +156,7 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
                       {"upper", p.upper},
                       {"scaling", to_string(p.scaling)},
                       {"start", c.start[k]},
-                      {"calibrated", r.has_best ? number(r.best.parameters[k]) : ojson(nullptr)}});
+                      {"calibrated", r.has_best ? json_number(r.best.parameters[k]) : ojson(nullptr)}});
   }
   j["parameters"] = params;
   j["simulations"] = r.points;

@@ -1,4 +1,5 @@
 #include "calibration/mohr_coulomb.h"
+#include "experiments/scene/json_number.h"
 
 #include <algorithm>
 #include <cmath>
@@ -148,9 +149,7 @@ void finish(const MohrCoulombOptions& options, MohrCoulombFit& fit) {
   }
 }
 
-nlohmann::ordered_json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
+using scene::json_number;
 
 }  // namespace
 
@@ -356,17 +355,17 @@ nlohmann::ordered_json to_json(const MohrCoulombFit& f) {
   j["status"] = to_string(f.status);
   j["message"] = f.message;
   j["warning"] = f.warning;
-  j["cohesion"] = number_or_null(f.cohesion);
-  j["friction_angle_deg"] = number_or_null(f.friction_angle_deg);
-  j["r_squared"] = number_or_null(f.r_squared);
+  j["cohesion"] = json_number(f.cohesion);
+  j["friction_angle_deg"] = json_number(f.friction_angle_deg);
+  j["r_squared"] = json_number(f.r_squared);
   j["has_standard_errors"] = f.has_standard_errors;
   const auto se = [&](double v) {
-    return f.has_standard_errors ? number_or_null(v) : nlohmann::ordered_json(nullptr);
+    return f.has_standard_errors ? json_number(v) : nlohmann::ordered_json(nullptr);
   };
   j["cohesion_std_error"] = se(f.cohesion_std_error);
   j["friction_angle_std_error_deg"] = se(f.friction_angle_std_error_deg);
-  j["intercept"] = number_or_null(f.intercept);
-  j["slope"] = number_or_null(f.slope);
+  j["intercept"] = json_number(f.intercept);
+  j["slope"] = json_number(f.slope);
   j["intercept_std_error"] = se(f.intercept_std_error);
   j["slope_std_error"] = se(f.slope_std_error);
   j["intercept_slope_covariance"] = se(f.intercept_slope_covariance);
@@ -378,17 +377,17 @@ nlohmann::ordered_json to_json(const MohrCoulombFit& f) {
 
 nlohmann::ordered_json to_json(const MohrCoulombEnvelope& e) {
   nlohmann::ordered_json j;
-  j["cohesion"] = number_or_null(e.cohesion);
-  j["friction_angle_deg"] = number_or_null(e.friction_angle_deg);
-  j["r_squared"] = number_or_null(e.r_squared);
+  j["cohesion"] = json_number(e.cohesion);
+  j["friction_angle_deg"] = json_number(e.friction_angle_deg);
+  j["r_squared"] = json_number(e.r_squared);
   j["has_standard_errors"] = e.has_standard_errors;
-  j["cohesion_std_error"] = e.has_standard_errors ? number_or_null(e.cohesion_std_error)
+  j["cohesion_std_error"] = e.has_standard_errors ? json_number(e.cohesion_std_error)
                                                   : nlohmann::ordered_json(nullptr);
   j["friction_angle_std_error_deg"] = e.has_standard_errors
-                                          ? number_or_null(e.friction_angle_std_error_deg)
+                                          ? json_number(e.friction_angle_std_error_deg)
                                           : nlohmann::ordered_json(nullptr);
-  j["intercept"] = number_or_null(e.intercept);
-  j["slope"] = number_or_null(e.slope);
+  j["intercept"] = json_number(e.intercept);
+  j["slope"] = json_number(e.slope);
   j["method"] = to_string(e.method);
   j["points"] = e.points;
   j["negative_cohesion"] = e.negative_cohesion;

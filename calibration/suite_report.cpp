@@ -7,6 +7,7 @@
 
 #include "demcal_version.h"
 #include "experiments/scene/output_files.h"
+#include "experiments/scene/json_number.h"
 
 namespace demcal::calibration {
 
@@ -14,7 +15,7 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+using scene::json_number;
 
 std::string pressure_label(double pa) {
   char buf[64];
@@ -23,8 +24,8 @@ std::string pressure_label(double pa) {
 }
 
 ojson spread_json(const SeedSpread& s) {
-  return ojson{{"count", s.count},         {"mean", number(s.mean)}, {"std_dev", number(s.std_dev)},
-               {"std_error", number(s.std_error)}, {"min", number(s.min)}, {"max", number(s.max)}};
+  return ojson{{"count", s.count},         {"mean", json_number(s.mean)}, {"std_dev", json_number(s.std_dev)},
+               {"std_error", json_number(s.std_error)}, {"min", json_number(s.min)}, {"max", json_number(s.max)}};
 }
 
 ojson specimen_json(const biaxial::Specimen& s) {
@@ -50,17 +51,17 @@ ojson test_json(const SuiteTest& t) {
                {"confining_pressure", t.confining_pressure},
                {"termination", biaxial::to_string(s.termination)},
                {"message", s.message},
-               {"peak_deviator", number(r.peak_deviator)},
-               {"axial_strain_at_peak", number(r.axial_strain_at_peak)},
-               {"peak_sigma1", number(r.peak_sigma1)},
-               {"peak_sigma3", number(r.peak_sigma3)},
-               {"residual_deviator", number(r.residual_deviator)},
-               {"youngs_modulus", number(r.youngs_modulus)},
-               {"poisson_ratio", number(r.poisson_ratio)},
-               {"worst_servo_deviation", number(r.worst_servo_deviation)},
-               {"axial_strain_at_worst_servo", number(r.axial_strain_at_worst_servo)},
-               {"worst_servo_deviation_instantaneous", number(r.worst_servo_deviation_instantaneous)},
-               {"final_axial_strain", number(r.final_axial_strain)},
+               {"peak_deviator", json_number(r.peak_deviator)},
+               {"axial_strain_at_peak", json_number(r.axial_strain_at_peak)},
+               {"peak_sigma1", json_number(r.peak_sigma1)},
+               {"peak_sigma3", json_number(r.peak_sigma3)},
+               {"residual_deviator", json_number(r.residual_deviator)},
+               {"youngs_modulus", json_number(r.youngs_modulus)},
+               {"poisson_ratio", json_number(r.poisson_ratio)},
+               {"worst_servo_deviation", json_number(r.worst_servo_deviation)},
+               {"axial_strain_at_worst_servo", json_number(r.axial_strain_at_worst_servo)},
+               {"worst_servo_deviation_instantaneous", json_number(r.worst_servo_deviation_instantaneous)},
+               {"final_axial_strain", json_number(r.final_axial_strain)},
                {"particles", s.particles},
                {"bonds_created", s.bonds_created},
                {"bonds_broken_tension", s.bonds_broken_tension},
@@ -199,8 +200,8 @@ nlohmann::ordered_json suite_summary_json(const BiaxialSuiteResult& r, const Bia
                                  {"specimen", specimen_json(s.specimen)},
                                  {"envelope", to_json(s.envelopes.peak)},
                                  {"residual_envelope", to_json(s.envelopes.residual)},
-                                 {"mean_youngs_modulus", number(s.mean_youngs_modulus)},
-                                 {"mean_poisson_ratio", number(s.mean_poisson_ratio)},
+                                 {"mean_youngs_modulus", json_number(s.mean_youngs_modulus)},
+                                 {"mean_poisson_ratio", json_number(s.mean_poisson_ratio)},
                                  {"all_converged", s.all_converged}});
   j["tests"] = ojson::array();
   for (const SuiteTest& t : r.tests) j["tests"].push_back(test_json(t));

@@ -6,6 +6,7 @@
 
 #include "experiments/scene/config_error.h"
 #include "experiments/scene/output_files.h"
+#include "experiments/scene/json_number.h"
 
 namespace demcal::shortening {
 
@@ -25,7 +26,7 @@ std::string num(double v) {
 }
 std::string km(double metres) { return num(metres * kKmPerMetre); }
 
-ojson json_number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+using scene::json_number;
 ojson json_km(double metres) { return json_number(metres * kKmPerMetre); }
 
 bool is_wall(const std::vector<std::string>& wall_groups, const std::string& group) {
