@@ -37,6 +37,21 @@ class PassBalancer {
     prefix_ = std::move(prefix);
     place();
   }
+  /// The same from the cost of each particle, cost(i) >= 0 for i = 0..n-1. With one thread the
+  /// costs are not needed (its range is all particles) and cost is never called. The prefix
+  /// keeps its memory from one call to the next.
+  template <class Cost>
+  void set_costs(int n, Cost cost) {
+    if (threads_ < 2) {
+      prefix_.clear();
+      bounds_.assign({0, n});
+      return;
+    }
+    prefix_.resize(static_cast<std::size_t>(n) + 1);
+    prefix_[0] = 0;
+    for (int i = 0; i < n; ++i) prefix_[i + 1] = prefix_[i] + cost(i);
+    place();
+  }
 
   int parts() const { return threads_; }
   const int* bounds() const { return bounds_.data(); }

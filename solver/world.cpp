@@ -648,16 +648,12 @@ void World::rebuild() {
 // gathered pair force. The measured times correct the model.
 void World::partition_rows() {
   const int n = num_particles();
-  std::vector<int64_t> c1(static_cast<std::size_t>(n) + 1, 0), c2(c1.size(), 0);
-  for (int i = 0; i < n; ++i) {
-    const bool on = active_[i] != 0;
-    c1[i + 1] = c1[i] + (on ? 1 + (row_start_[i + 1] - row_start_[i]) +
-                                  (wrow_start_[i + 1] - wrow_start_[i])
-                            : 0);
-    c2[i + 1] = c2[i] + (on ? 1 + (trow_start_[i + 1] - trow_start_[i]) : 0);
-  }
-  balance_pairs_.set_costs(std::move(c1));
-  balance_integrate_.set_costs(std::move(c2));
+  balance_pairs_.set_costs(n, [&](int i) -> int64_t {
+    return active_[i] ? 1 + (row_start_[i + 1] - row_start_[i]) + (wrow_start_[i + 1] - wrow_start_[i]) : 0;
+  });
+  balance_integrate_.set_costs(n, [&](int i) -> int64_t {
+    return active_[i] ? 1 + (trow_start_[i + 1] - trow_start_[i]) : 0;
+  });
 }
 
 // ----------------------------------------------------------------------------------------
