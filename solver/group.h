@@ -25,6 +25,10 @@ struct Group {
   bool damping_override = false;  ///< true: use the damping below instead of the materials'
   DampingType damping = DampingType::kNone;
   double damping_coefficient = 0.0;  ///< [-]
+  /// > 0: particles of groups with the same class never touch each other (the overlapping
+  /// discs of a membrane); their contacts with other particles and walls are unaffected.
+  /// 0 (default): no exclusion. Applied when the neighbour list is built (no cost per step).
+  int no_contact_class = 0;
 };
 
 }  // namespace demcal

@@ -242,7 +242,7 @@ void World::compute_pair_forces() {
   }
 }
 
-template <bool kRotation, bool kLocal, bool kViscous, bool kGravity>
+template <bool kRotation, bool kLocal, bool kViscous, World::BodyForce kBody>
 void World::gather_and_integrate() {
   const int n = num_particles();
   const double dt = dt_;
@@ -280,7 +280,8 @@ void World::gather_and_integrate() {
     }
     contact_force_[i] = f;
     const double m = mass_[i];
-    if constexpr (kGravity) f += m * g;
+    if constexpr (kBody != BodyForce::kNone) f += m * g;
+    if constexpr (kBody == BodyForce::kGravityAndExternal) f += external_force_[i];
     const uint8_t fix = fix_[i];
     Vec2 v = vel_[i];
     if (fix) {
@@ -416,17 +417,21 @@ void World::dispatch_pair_forces() {
 
 void World::dispatch_integrate() {
   const bool rot = rotation_, loc = any_local_, vis = any_viscous_;
-  const bool grav = options_.gravity.x != 0.0 || options_.gravity.y != 0.0;
+  const BodyForce body = !external_force_.empty() ? BodyForce::kGravityAndExternal
+                         : (options_.gravity.x != 0.0 || options_.gravity.y != 0.0) ? BodyForce::kGravity
+                                                                                   : BodyForce::kNone;
+  using enum BodyForce;
 #define DEMCAL_INT(R, L, V, G) \
-  if (rot == R && loc == L && vis == V && grav == G) return gather_and_integrate<R, L, V, G>();
-#define DEMCAL_INT_R(R)                                                                      \
-  DEMCAL_INT(R, false, false, false) DEMCAL_INT(R, false, false, true)                       \
-  DEMCAL_INT(R, false, true, false) DEMCAL_INT(R, false, true, true)                         \
-  DEMCAL_INT(R, true, false, false) DEMCAL_INT(R, true, false, true)                         \
-  DEMCAL_INT(R, true, true, false) DEMCAL_INT(R, true, true, true)
+  if (rot == R && loc == L && vis == V && body == G) return gather_and_integrate<R, L, V, G>();
+#define DEMCAL_INT_LV(R, L, V) \
+  DEMCAL_INT(R, L, V, kNone) DEMCAL_INT(R, L, V, kGravity) DEMCAL_INT(R, L, V, kGravityAndExternal)
+#define DEMCAL_INT_R(R)                                                   \
+  DEMCAL_INT_LV(R, false, false) DEMCAL_INT_LV(R, false, true)            \
+  DEMCAL_INT_LV(R, true, false) DEMCAL_INT_LV(R, true, true)
   DEMCAL_INT_R(false)
   DEMCAL_INT_R(true)
 #undef DEMCAL_INT_R
+#undef DEMCAL_INT_LV
 #undef DEMCAL_INT
 }
 

@@ -243,6 +243,10 @@ World::World(WorldSetup setup)
                           : 0.0;
     const Group& g = groups_[p.group];
     fix_[k] = g.fix;
+    if (g.no_contact_class != 0) {
+      if (no_contact_.empty()) no_contact_.assign(n, 0);
+      no_contact_[k] = g.no_contact_class;
+    }
     const DampingType dt = g.damping_override ? g.damping : mat.damping;
     const double c = g.damping_override ? g.damping_coefficient : mat.damping_coefficient;
     if (dt == DampingType::kLocal && c > 0.0) {
@@ -543,6 +547,7 @@ void World::rebuild() {
       cand.clear();
       const int c = particle_cell_[i];
       const int cx = c % ncx_, cy = c / ncx_;
+      const int exclude = no_contact_.empty() ? 0 : no_contact_[i];
       // Cells cx - 1 .. cx + 1 of a grid row are consecutive in cell_items_: one range a row.
       const int x0 = std::max(0, cx - 1), x1 = std::min(ncx_ - 1, cx + 1);
       const int y0 = std::max(0, cy - 1), y1 = std::min(ncy_ - 1, cy + 1);
@@ -551,6 +556,7 @@ void World::rebuild() {
         for (int k = cell_start_[yy * ncx_ + x0]; k < kend; ++k) {
           const int j = cell_items_[k];
           if (j <= i) continue;
+          if (exclude != 0 && no_contact_[j] == exclude) continue;
           const double cut = ri + radius_[j] + skin_;
           const Vec2 d = pos_[j] - xi;
           if (dot(d, d) < cut * cut) cand.push_back(j);
@@ -801,6 +807,17 @@ int World::remove_particles(const std::vector<int>& ids) {
   // physics, not an instability. The next energy check only sets the baseline.
   if (removed > 0) last_kinetic_ = -1.0;
   return removed;
+}
+
+void World::set_external_force(int id, const Vec2& force) {
+  if (id < 0 || id >= num_particles())
+    throw std::out_of_range("set_external_force: no particle " + std::to_string(id));
+  if (external_force_.empty()) external_force_.assign(radius_.size(), Vec2{});
+  external_force_[index_of_[id]] = force;
+}
+
+void World::clear_external_forces() {
+  std::fill(external_force_.begin(), external_force_.end(), Vec2{});
 }
 
 int World::remove_internal(const std::vector<int>& indices) {

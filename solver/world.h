@@ -202,6 +202,13 @@ class World {
   const std::vector<Vec2>& initial_positions() const { return pos_initial_; }
   /// Removes (deactivates) particles by id; their bonds are dropped. Returns how many.
   int remove_particles(const std::vector<int>& ids);
+  /// External force [N] on particle `id`, added to its contact force and gravity in every
+  /// following step until changed (e.g. a membrane's pressure, set before each step from the
+  /// current positions). Not part of a checkpoint: the caller sets it again after
+  /// load_state(). A world in which this was never called pays nothing for it.
+  void set_external_force(int id, const Vec2& force);
+  /// Sets every external force to zero (the cost stays until the world ends).
+  void clear_external_forces();
 
   std::vector<Group>& groups() { return groups_; }
   const std::vector<Group>& groups() const { return groups_; }
@@ -243,7 +250,10 @@ class World {
   void partition_rows();
   template <class Model>
   void compute_pair_forces();
-  template <bool kRotation, bool kLocal, bool kViscous, bool kGravity>
+  /// Body forces of the integration pass: none, gravity, or gravity plus the per-particle
+  /// external forces (set_external_force; gravity may then be zero).
+  enum class BodyForce { kNone, kGravity, kGravityAndExternal };
+  template <bool kRotation, bool kLocal, bool kViscous, BodyForce kBody>
   void gather_and_integrate();
   void dispatch_pair_forces();
   void dispatch_integrate();
@@ -285,8 +295,10 @@ class World {
   std::vector<double> omega_, radius_, mass_, inv_mass_, inv_inertia_;
   std::vector<int> material_, group_, colour_;
   std::vector<uint8_t> fix_, active_;
+  std::vector<int> no_contact_;  // Group::no_contact_class per particle; empty when unused
   std::vector<double> alpha_, beta_;  // local / viscous damping per particle
   std::vector<Vec2> force_own_, contact_force_;
+  std::vector<Vec2> external_force_;  // internal order; empty until set_external_force
   std::vector<double> torque_own_;
   int num_active_ = 0;
   bool any_local_ = false, any_viscous_ = false, any_dashpot_ = false, any_rolling_ = false;
