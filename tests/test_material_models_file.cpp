@@ -510,3 +510,57 @@ friction_angle_deg = 30.0
     CHECK(e.line() == 26);
   }
 }
+
+TEST_CASE("an unbonded material: [bonds] model = \"none\" takes no other key", "[material]") {
+  const std::string text = replaced(kBase, kContactBondLines, "model = \"none\"\n");
+  const DemMaterial m = parse_material(text, kFile);
+  CHECK_FALSE(m.bonded);
+  CHECK(parse_material(written(m), kFile) == m);
+  CHECK(written(m).find("model = \"none\"") != std::string::npos);
+  CHECK_FALSE(m == parse_material(kBase, kFile));
+  // Any bond key beside it (line 11), the gap tolerance included.
+  check_error(replaced(kBase, kContactBondLines, "model = \"none\"\ntensile_strength = 1.0\n"),
+              "bonds.tensile_strength", 11);
+  check_error(replaced(kBase, kContactBondLines, "model = \"none\"\ngap_tolerance = 1.0\n"),
+              "bonds.gap_tolerance", 11);
+}
+
+TEST_CASE("the [laboratory] defaults read, round-trip and are checked", "[material]") {
+  const std::string lab =
+      "[laboratory]\nspecimen_width = 0.01\nspecimen_height = 0.02\ncompaction_stress = 50.0\n"
+      "time_step_safety = 0.4\nstrain_rate = 0.05\naveraging_steps = 500\n";
+  const DemMaterial m = parse_material(kBase + lab, kFile);
+  REQUIRE(m.laboratory.specimen_width);
+  CHECK(*m.laboratory.specimen_width == 0.01);
+  CHECK(*m.laboratory.specimen_height == 0.02);
+  CHECK(*m.laboratory.compaction_stress == 50.0);
+  CHECK(*m.laboratory.time_step_safety == 0.4);
+  CHECK_FALSE(m.laboratory.time_step);
+  CHECK(*m.laboratory.strain_rate == 0.05);
+  CHECK(*m.laboratory.averaging_steps == 500);
+  CHECK(parse_material(written(m), kFile) == m);
+  // Without the table nothing is set and nothing is written.
+  CHECK(parse_material(kBase, kFile).laboratory.empty());
+  CHECK(written(parse_material(kBase, kFile)).find("[laboratory]") == std::string::npos);
+  // Lines: the table starts on line 20.
+  check_error(kBase + "[laboratory]\nspecimen_width = -1.0\n", "laboratory.specimen_width", 21);
+  check_error(kBase + "[laboratory]\ntime_step = 1e-5\ntime_step_safety = 0.4\n",
+              "laboratory.time_step_safety", 22);
+  check_error(kBase + "[laboratory]\ntime_step_safety = 2.0\n", "laboratory.time_step_safety", 21);
+  check_error(kBase + "[laboratory]\naveraging_steps = 0\n", "laboratory.averaging_steps", 21);
+  check_error(kBase + "[laboratory]\nspecimen_widht = 0.01\n", "laboratory.specimen_widht", 21);
+}
+
+TEST_CASE("data/materials/li2021_sand.toml is the companion paper's sand", "[material]") {
+  const DemMaterial m = read_material_file(DEMCAL_SOURCE_DIR "/data/materials/li2021_sand.toml");
+  CHECK(m.contact == ContactLaw::kLinear);
+  CHECK(m.normal_stiffness == 1.5e4);
+  CHECK(m.mass_model == MassModel::kAreal);
+  CHECK_FALSE(m.rotation);
+  CHECK_FALSE(m.bonded);
+  CHECK(m.friction == 0.3);
+  REQUIRE(m.sizes.size() == 4);
+  CHECK(2.0 * m.min_radius() == Approx(0.2e-3));
+  CHECK(2.0 * m.max_radius() == Approx(0.6e-3));
+  CHECK(*m.laboratory.specimen_width == 0.01);
+}

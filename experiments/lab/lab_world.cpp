@@ -31,7 +31,7 @@ World make_lab_world(const DemMaterial& material, const std::vector<biaxial::Spe
   BondRule rule;
   rule.gap_tolerance = material.bond_gap_tolerance;
   rule.parameters = material.bond_parameters(stress_thickness);
-  const int64_t bonds = world.create_bonds(rule);
+  const int64_t bonds = material.bonded ? world.create_bonds(rule) : 0;
   world.set_friction(0, material.friction);
   const int removed = bonds > 0 ? world.remove_particles(detached_particles(world)) : 0;
   if (info) *info = LabWorldInfo{bonds, removed};

@@ -62,7 +62,7 @@ bool DemMaterial::IsValid(std::string* error) const {
     return fail("a bond thickness belongs to the parallel bond, not the contact bond");
   if (bond_thickness && !positive(*bond_thickness)) return fail("bond thickness must be > 0 [m]");
   std::string bond_error;
-  if (!bond_parameters(1.0).IsValid(&bond_error)) return fail(bond_error);
+  if (bonded && !bond_parameters(1.0).IsValid(&bond_error)) return fail(bond_error);
   if (!non_negative(bond_gap_tolerance)) return fail("bond gap_tolerance must be >= 0 [m]");
   std::string size_error;
   if (!sizes_valid(sizes, &size_error)) return fail(size_error);
@@ -118,7 +118,7 @@ bool DemMaterial::operator==(const DemMaterial& o) const {
               damping_ratio == o.damping_ratio && dashpot_coefficient == o.dashpot_coefficient &&
               rolling_friction == o.rolling_friction &&
               rolling_stiffness_factor == o.rolling_stiffness_factor && rotation == o.rotation &&
-              bond_gap_tolerance == o.bond_gap_tolerance && sizes == o.sizes &&
+              bonded == o.bonded && sizes == o.sizes && laboratory == o.laboratory &&
               mass_model == o.mass_model && thickness_rule == o.thickness_rule &&
               thickness == o.thickness;
   if (contact == ContactLaw::kHertzMindlin) {
@@ -131,6 +131,8 @@ bool DemMaterial::operator==(const DemMaterial& o) const {
       same = same && effective_modulus == o.effective_modulus &&
              stiffness_ratio == o.stiffness_ratio;
   }
+  if (!bonded) return same;
+  same = same && bond_gap_tolerance == o.bond_gap_tolerance;
   const BondParameters& a = bond;
   const BondParameters& b = o.bond;
   same = same && a.model == b.model && a.tensile_strength == b.tensile_strength;

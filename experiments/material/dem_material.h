@@ -55,6 +55,29 @@ struct ParticleSize {
 /// (within 1e-9); otherwise false with a message.
 bool sizes_valid(const std::vector<ParticleSize>& sizes, std::string* error);
 
+/// Defaults of the laboratory tests for this material (the optional `[laboratory]` table of
+/// a material file). The tests' own defaults are the rock paper's, at kilometre scale (a
+/// 4 km x 8 km specimen compacted to 2 MPa, dt 0.05 s, 2e-5 /s); a laboratory-scale material
+/// such as a sand names its own here, so that `demcal biaxial sand.toml` runs its case. An
+/// unset field keeps the test's default; a command-line option overrides both.
+struct LaboratoryDefaults {
+  std::optional<double> specimen_width;     ///< [m], > 0
+  std::optional<double> specimen_height;    ///< [m], > 0
+  std::optional<double> compaction_stress;  ///< isotropic stress of the specimen preparation [Pa], > 0
+  std::optional<double> time_step;          ///< dt [s] of preparation and tests, > 0
+  std::optional<double> time_step_safety;   ///< dt = this x the critical step [-], in (0, 1.3]
+  std::optional<double> strain_rate;        ///< axial strain rate of the loading [1/s], > 0
+  /// Window of the means that define a test's peak and servo deviation [steps], >= 1 (the
+  /// tests' default, 100 steps = 5 s at the rock's dt, is half the rock specimen's elastic
+  /// period; a sand specimen's period is some 500 steps).
+  std::optional<int64_t> averaging_steps;
+  bool empty() const {
+    return !specimen_width && !specimen_height && !compaction_stress && !time_step &&
+           !time_step_safety && !strain_rate && !averaging_steps;
+  }
+  bool operator==(const LaboratoryDefaults&) const = default;
+};
+
 enum class ThicknessRule {
   kGiven,    ///< t = DemMaterial::thickness
   kPacking,  ///< t = (4/3) (sum r^3 / sum r^2) phi_2D of the specimen
@@ -94,11 +117,16 @@ struct DemMaterial {
   /// t [m] of the parallel bond's cement, > 0; unset = the stress thickness (the default).
   std::optional<double> bond_thickness;
   double bond_gap_tolerance = 0.0;  ///< [m] pairs with gap <= this are bonded (0 = touching)
+  /// False for a granular material without bonds (`[bonds] model = "none"`, e.g. a sand): no
+  /// test or model bonds its particles and the bond fields above are ignored.
+  bool bonded = true;
 
   // Particles.
   std::vector<ParticleSize> sizes = {{60.0, 0.5}, {80.0, 0.5}};
   MassModel mass_model = MassModel::kSphere;
 
+  /// Defaults of the laboratory tests (not micro-physics; see LaboratoryDefaults).
+  LaboratoryDefaults laboratory;
   // Stress thickness.
   ThicknessRule thickness_rule = ThicknessRule::kPacking;
   double thickness = 0.0;  ///< t [m], used (and required > 0) when thickness_rule is kGiven

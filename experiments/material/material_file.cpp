@@ -100,7 +100,16 @@ void read_contact(TableReader t, DemMaterial& m) {
 
 void read_bonds(TableReader t, DemMaterial& m) {
   BondParameters& b = m.bond;
-  const bool parallel = t.choice_or("model", "contact", {"contact", "parallel"}) == "parallel";
+  const std::string model = t.choice_or("model", "contact", {"contact", "parallel", "none"});
+  if (model == "none") {
+    reject_keys(t, {"youngs_modulus", "shear_modulus", "tensile_strength", "shear_strength", "length",
+                    "shear_criterion", "radius_multiplier", "normal_stiffness", "shear_stiffness",
+                    "cohesion", "friction_angle_deg", "thickness", "gap_tolerance"},
+                "is a bond key; model = \"none\" (an unbonded granular material) takes no other key");
+    m.bonded = false;
+    return;
+  }
+  const bool parallel = model == "parallel";
   if (!parallel) {
     b.model = BondModel::kContact;
     reject_keys(t, {"radius_multiplier", "normal_stiffness", "shear_stiffness", "cohesion",
@@ -180,6 +189,28 @@ void read_stress(TableReader t, DemMaterial& m) {
   }
 }
 
+void read_laboratory(TableReader t, DemMaterial& m) {
+  LaboratoryDefaults& l = m.laboratory;
+  auto positive_or_unset = [&](const char* key, const char* unit) -> std::optional<double> {
+    const std::optional<double> v = t.maybe_number(key, unit);
+    if (v && !(*v > 0.0)) t.fail(key, std::string("must be > 0 [") + unit + "]");
+    return v;
+  };
+  l.specimen_width = positive_or_unset("specimen_width", "m");
+  l.specimen_height = positive_or_unset("specimen_height", "m");
+  l.compaction_stress = positive_or_unset("compaction_stress", "Pa");
+  l.time_step = positive_or_unset("time_step", "s");
+  l.time_step_safety = positive_or_unset("time_step_safety", "-");
+  if (l.time_step_safety && *l.time_step_safety > 1.3)
+    t.fail("time_step_safety", "must be in (0, 1.3] [-] (beyond 1.3 x the critical step the tests are wrong)");
+  if (l.time_step && l.time_step_safety)
+    t.fail("time_step_safety", "give time_step [s] or time_step_safety [-], not both");
+  l.strain_rate = positive_or_unset("strain_rate", "1/s");
+  l.averaging_steps = t.maybe_integer("averaging_steps", "steps");
+  if (l.averaging_steps && !(*l.averaging_steps >= 1 && *l.averaging_steps <= 1000000))
+    t.fail("averaging_steps", "must be in [1, 1e6] [steps]");
+}
+
 DemMaterial read(TomlDocument doc) {
   DemMaterial m;
   TableReader root = doc.root();
@@ -195,6 +226,7 @@ DemMaterial read(TomlDocument doc) {
   read_particles(particles, m);
   TableReader stress = root.table("stress");
   read_stress(stress, m);
+  if (std::optional<TableReader> lab = root.maybe_table("laboratory")) read_laboratory(*lab, m);
   doc.check_all_read();
   std::string err;
   if (!m.IsValid(&err)) stress.fail_table(err);  // combinations (e.g. disc mass, packing rule)
@@ -298,7 +330,10 @@ void write_material(const DemMaterial& m, std::ostream& out, const std::string& 
   if (!m.rotation) line("rotation", "false", "the particles never spin");
   // [bonds]
   const BondParameters& b = m.bond;
-  if (b.model == BondModel::kContact) {
+  if (!m.bonded) {
+    out << "\n[bonds]\n";
+    line("model", quoted("none"), "an unbonded granular material: no bonds are made");
+  } else if (b.model == BondModel::kContact) {
     out << "\n[bonds]  # created between touching particles after preparation (solver/bond.h)\n";
     line("youngs_modulus", number(b.youngs_modulus), "E_b [Pa]; K_n = E_b A / L, A = pi r_min^2");
     line("shear_modulus", number(b.shear_modulus), "G_b [Pa]; K_s = G_b A / L");
@@ -320,7 +355,7 @@ void write_material(const DemMaterial& m, std::ostream& out, const std::string& 
     line("friction_angle_deg", degrees(b.friction_angle), "phi [deg]");
     if (m.bond_thickness) line("thickness", number(*m.bond_thickness), "t [m] of the cement");
   }
-  line("gap_tolerance", number(m.bond_gap_tolerance), "[m] pairs with a gap up to this are bonded");
+  if (m.bonded) line("gap_tolerance", number(m.bond_gap_tolerance), "[m] pairs with a gap up to this are bonded");
   out << "\n[particles]\n";
   if (m.mass_model == MassModel::kAreal)
     line("mass_model", quoted(to_string(m.mass_model)), "m = rho_A pi r^2, I = m r^2 / 2 (rho_A [kg/m^2])");
@@ -335,6 +370,18 @@ void write_material(const DemMaterial& m, std::ostream& out, const std::string& 
   line("thickness_rule", quoted(to_string(m.thickness_rule)),
        "\"given\", or \"packing\": t = (4/3) (sum r^3 / sum r^2) phi_2D of the specimen");
   if (m.thickness_rule == ThicknessRule::kGiven) line("thickness", number(m.thickness), "t [m]");
+  const LaboratoryDefaults& l = m.laboratory;
+  if (!l.empty()) {
+    out << "\n[laboratory]  # defaults of the laboratory tests (command-line options override)\n";
+    if (l.specimen_width) line("specimen_width", number(*l.specimen_width), "[m]");
+    if (l.specimen_height) line("specimen_height", number(*l.specimen_height), "[m]");
+    if (l.compaction_stress) line("compaction_stress", number(*l.compaction_stress), "[Pa]");
+    if (l.time_step) line("time_step", number(*l.time_step), "dt [s]");
+    if (l.time_step_safety) line("time_step_safety", number(*l.time_step_safety), "dt / critical step [-]");
+    if (l.strain_rate) line("strain_rate", number(*l.strain_rate), "[1/s]");
+    if (l.averaging_steps)
+      line("averaging_steps", std::to_string(*l.averaging_steps), "window of the peak and servo means [steps]");
+  }
 }
 
 void write_material_file(const DemMaterial& material, const std::filesystem::path& file,

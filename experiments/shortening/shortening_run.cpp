@@ -201,7 +201,7 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
   rule.groups = {kRockGroup};
   rule.gap_tolerance = c.material.bond_gap_tolerance;
   rule.parameters = c.material.bond_parameters(sum.thickness_m);
-  sum.bonds_created = world.create_bonds(rule);
+  sum.bonds_created = c.material.bonded ? world.create_bonds(rule) : 0;
   world.set_time_step(c.shortening.dt);
   sum.dt_critical_s = world.critical_time_step();
   if (c.shortening.dt > c.shortening.max_dt_ratio * sum.dt_critical_s)
