@@ -48,7 +48,8 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--width", a.width, "Specimen width [m] (paper 4000, fast 5600)")->check(CLI::PositiveNumber);
   cmd->add_option("--height", a.height, "Specimen height [m] (paper 8000, fast 11200)")->check(CLI::PositiveNumber);
-  cmd->add_option("--compaction", a.compaction_mpa, "Specimen compaction stress [MPa] (default 2)")
+  cmd->add_option("--compaction", a.compaction_mpa,
+                  "Specimen compaction stress [MPa] (default: the material's [laboratory] value, else 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--profile", a.profile,
                   "Settings: paper (4 km x 8 km, 2e-5 /s to 20 % strain, full curves; default) or fast "
@@ -61,9 +62,19 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--post-peak-stop", a.post_peak_stop,
                   "Stop when the deviator falls below this fraction of the peak (paper 0: off, fast 0.7)")
       ->check(CLI::Range(0.0, 0.999));
-  cmd->add_option("--dt", a.dt, "Time step [s] of the tests (default 0.05; the specimen is always prepared at 0.05 s, so\n"
-                                  "changing dt keeps the specimen)")
+  cmd->add_option("--dt", a.dt, "Time step [s] of the tests (default: the material's [laboratory] time step, else\n"
+                                  "0.05 s; the specimen keeps its own time step, so changing dt keeps the specimen)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--averaging-steps", a.averaging_steps,
+                  "Window [steps] of the means that define the peak and the servo deviation (default 100)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--boundary", a.boundary,
+                  "Lateral boundary: rigid (servo-controlled walls, default) or membrane (a chain of discs\n"
+                  "carrying sigma_3 as a pressure; experiments/biaxial/membrane.h)")
+      ->check(CLI::IsMember({"rigid", "membrane"}));
+  cmd->add_option("--membrane-stiffness", a.membrane_stiffness,
+                  "Membrane chain springs k_c / (sigma_3 t) [-] (default 20; experiments/biaxial/membrane.h)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bond-after-confinement", a.bond_after_confinement,
@@ -97,11 +108,16 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   for (double p : a.pressures_mpa) o.confining_pressures.push_back(p * 1e6);
   o.seeds.clear();
   for (int k = 0; k < a.seeds; ++k) o.seeds.push_back(a.seed + static_cast<uint64_t>(k));
+  calibration::apply_laboratory_defaults(material, o);
   if (!std::isnan(a.width)) o.specimen.width = a.width;
   if (!std::isnan(a.height)) o.specimen.height = a.height;
-  o.specimen.compaction_stress = a.compaction_mpa * 1e6;
+  if (!std::isnan(a.compaction_mpa)) o.specimen.compaction_stress = a.compaction_mpa * 1e6;
   o.specimen.threads = a.threads;
-  o.test.dt = a.dt;
+  if (!std::isnan(a.dt)) o.test.dt = a.dt;
+  if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
+  if (!std::isnan(a.membrane_stiffness)) o.test.membrane.stiffness_factor = a.membrane_stiffness;
+  o.test.boundary = a.boundary == "membrane" ? biaxial::BiaxialOptions::Boundary::kMembrane
+                                             : biaxial::BiaxialOptions::Boundary::kRigid;
   if (!std::isnan(a.strain_rate)) o.test.strain_rate = a.strain_rate;
   if (!std::isnan(a.max_strain)) o.test.max_axial_strain = a.max_strain;
   if (!std::isnan(a.post_peak_stop)) o.test.post_peak_stop_fraction = a.post_peak_stop;

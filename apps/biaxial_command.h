@@ -36,7 +36,8 @@ struct BiaxialArguments {
   double height = std::nan("");      ///< specimen height [m]; NaN: the profile's
   uint64_t seed = 1;                  ///< first specimen seed
   int seeds = 1;                      ///< number of specimen seeds (seed, seed + 1, ...)
-  double compaction_mpa = 2.0;        ///< specimen compaction stress [MPa]
+  double compaction_mpa = std::nan("");  ///< specimen compaction stress [MPa]; NaN: the
+                                         ///< material's [laboratory] value, else 2 MPa
   std::string profile = "paper";      ///< calibration/biaxial_suite.h SuiteProfile
   // NaN: the profile's value.
   double strain_rate = std::nan("");  ///< [1/s]
@@ -45,7 +46,11 @@ struct BiaxialArguments {
   double wall_friction = 0.0;         ///< [-]
   bool bond_after_confinement = false;
   int threads = 1;                    ///< per test
-  double dt = 0.05;                   ///< time step [s] of the tests (the specimen keeps its own)
+  double dt = std::nan("");           ///< time step [s] of the tests; NaN: the material's
+                                      ///< [laboratory] time step, else 0.05 s (the specimen keeps its own)
+  int averaging_steps = 0;            ///< window of the peak and servo means [steps]; 0: 100
+  std::string boundary = "rigid";
+  double membrane_stiffness = std::nan("");  ///< chain springs k_c / (sigma_3 t) [-]; NaN: 20     ///< lateral boundary: "rigid" walls or "membrane"
   int jobs = 0;                       ///< tests run at the same time; 0 = cores / threads
   bool quiet = false;
   bool no_figures = false;

@@ -72,6 +72,13 @@ enum class SuiteProfile { kPaper, kFast };
 const char* to_string(SuiteProfile profile);
 /// The options of a profile (seeds {1}, jobs automatic).
 BiaxialSuiteOptions suite_profile(SuiteProfile profile);
+/// The material's laboratory defaults (DemMaterial::laboratory, the `[laboratory]` table)
+/// over a profile's options: specimen width and height, compaction stress, strain rate, the
+/// averaging window, and
+/// the time step of preparation and tests (time_step: dt fixed; time_step_safety: dt = safety
+/// x the critical step, re-evaluated). Unset fields leave the options as they are; a material
+/// without the table changes nothing.
+void apply_laboratory_defaults(const biaxial::DemMaterial& material, BiaxialSuiteOptions& options);
 
 /// Mean, sample standard deviation (0 for one value), extremes and count of a quantity over
 /// the seeds; NaN fields when there are no values.

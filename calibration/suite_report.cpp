@@ -64,6 +64,7 @@ ojson test_json(const SuiteTest& t) {
                {"final_axial_strain", json_number(r.final_axial_strain)},
                {"particles", s.particles},
                {"bonds_created", s.bonds_created},
+               {"membrane_discs", s.membrane_discs},
                {"bonds_broken_tension", s.bonds_broken_tension},
                {"bonds_broken_shear", s.bonds_broken_shear},
                {"confinement_steps", s.confinement_steps},
@@ -94,6 +95,7 @@ ojson options_json(const BiaxialSuiteOptions& o) {
                  {"dt_s", t.dt},
                  {"wall_friction", t.wall_friction},
                  {"bond_after_confinement", t.bond_after_confinement},
+                 {"boundary", biaxial::to_string(t.boundary)},
                  {"servo_tolerance", t.servo_tolerance},
                  {"threads", t.threads}}},
                {"jobs", o.jobs}};

@@ -8,6 +8,7 @@ add_library(demcal_experiments STATIC
   biaxial/box_walls.cpp
   biaxial/quasi_static.cpp
   biaxial/servo.cpp
+  biaxial/membrane.cpp
   biaxial/specimen.cpp
   lab/brazilian_test.cpp
   lab/curve_fit.cpp

@@ -13,6 +13,7 @@
 #include "experiments/biaxial/box_walls.h"
 #include "experiments/biaxial/quasi_static.h"
 #include "solver/world.h"
+#include "solver/mass_model.h"
 #include "experiments/scene/wall_clock.h"
 
 namespace demcal::biaxial {
@@ -114,6 +115,10 @@ const char* to_string(BiaxialSummary::Termination t) {
   return "?";
 }
 
+const char* to_string(BiaxialOptions::Boundary boundary) {
+  return boundary == BiaxialOptions::Boundary::kMembrane ? "membrane" : "rigid";
+}
+
 bool BiaxialOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -145,6 +150,7 @@ bool BiaxialOptions::IsValid(std::string* error) const {
   if (!(wall_friction >= 0.0) || !std::isfinite(wall_friction)) return fail("wall_friction must be >= 0");
   std::string e;
   if (!servo.IsValid(&e)) return fail(e);
+  if (boundary == Boundary::kMembrane && !membrane.IsValid(&e)) return fail(e);
   return true;
 }
 
@@ -228,15 +234,56 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     const double extension = specimen.wall_extension > 0.0
                                  ? specimen.wall_extension
                                  : 0.25 * std::max(specimen.box.width(), specimen.box.height());
-    setup.walls = make_box_walls(specimen.box, extension, 1);
+    const bool membrane_boundary = o.boundary == BiaxialOptions::Boundary::kMembrane;
+    Membrane membrane;
+    if (!membrane_boundary) {
+      setup.walls = make_box_walls(specimen.box, extension, 1);
+    } else {
+      // The lateral walls stay the first two walls (box_walls.h) but one box width out of the
+      // way; the membranes carry sigma_3.
+      setup.walls = make_box_walls(specimen.box, extension, 1);
+      const double w = specimen.box.width();
+      for (int k : {kLeft, kRight}) {
+        const double shift = k == kLeft ? -w : w;
+        setup.walls[k].p1.x += shift;
+        setup.walls[k].p2.x += shift;
+      }
+      Group free_group, bottom_group, top_group;
+      free_group.name = "membrane";
+      bottom_group.name = "membrane_bottom";
+      top_group.name = "membrane_top";
+      bottom_group.fix = top_group.fix = kFixY;
+      free_group.no_contact_class = bottom_group.no_contact_class = top_group.no_contact_class = 1;
+      Group specimen_group;
+      specimen_group.name = "specimen";
+      setup.groups = {specimen_group, free_group, bottom_group, top_group};
+      double r_max = 0.0, r_min = specimen.particles.front().radius;
+      for (const SpecimenParticle& p : specimen.particles) {
+        r_max = std::max(r_max, p.radius);
+        r_min = std::min(r_min, p.radius);
+      }
+      // The membrane's own material: the walls' contact, and a density that gives each disc
+      // the mass of the smallest specimen disc (a light membrane follows the specimen without
+      // adding inertia; the contact's critical step stays that of the specimen).
+      Material skin = wall;
+      skin.name = "membrane";
+      const double r_m = o.membrane.radius_factor * r_max;
+      skin.density *= particle_mass(material.mass_model, r_min, 1.0, 1.0) /
+                      particle_mass(material.mass_model, r_m, 1.0, 1.0);
+      setup.materials.push_back(skin);
+      membrane = Membrane::add_to(setup, specimen.box, r_max, o.membrane, 2, 1, 2, 3);
+      sum.membrane_discs = membrane.discs();
+    }
+    const int specimen_particles = specimen.size();
     World world(std::move(setup));
     sum.threads = world.threads();
 
     BondRule rule;
+    if (membrane_boundary) rule.groups = {0};  // never bond the membrane
     rule.gap_tolerance = material.bond_gap_tolerance;
     rule.parameters = material.bond_parameters(t);
     auto bond_and_set_friction = [&] {
-      sum.bonds_created = world.create_bonds(rule);
+      sum.bonds_created = material.bonded ? world.create_bonds(rule) : 0;
       world.set_friction(0, material.friction);
     };
     // 2. Bonds at the specimen's state (default).
@@ -260,23 +307,74 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     };
     auto total_steps = [&] { return sum.confinement_steps + sum.loading_steps; };
 
+    // The boundary's geometry and stresses: the four walls, or the platens and the membranes
+    // (the box's width is then the mean width between the membranes).
+    auto geometry = [&]() -> BoxGeometry {
+      BoxGeometry b = box_of(world);
+      if (!membrane_boundary) return b;
+      const double width = membrane.measure(world, b.height(), t).width;
+      return BoxGeometry{0.0, width, b.bottom, b.top};
+    };
+    // The platens' loaded lengths: the box's width, or (membrane, while they are servoed) the
+    // width between the membranes at each end (membrane.h).
+    auto servo_lengths = [&](const BoxGeometry& b, bool ends) -> std::array<double, 4> {
+      if (!membrane_boundary || !ends) return {b.height(), b.height(), b.width(), b.width()};
+      const Membrane::Measure m = membrane.measure(world, b.height(), t);
+      return {b.height(), b.height(), m.bottom_width, m.top_width};
+    };
+    auto stresses = [&](const BoxGeometry& b, bool ends = false) -> BoxStresses {
+      if (!membrane_boundary) return box_stresses(world, t);
+      BoxStresses st = box_stresses(world, t, servo_lengths(b, ends));
+      const Membrane::Measure m = membrane.measure(world, b.height(), t);
+      st.side[kLeft] = m.sigma[0];
+      st.side[kRight] = m.sigma[1];
+      return st;
+    };
+    // After the servo has set the walls' velocities for the next step: the membranes'
+    // pressure and springs from the current positions, their ends with the platens.
+    auto drive_membrane = [&](BoxServo& servo, const BoxGeometry& b) {
+      if (!membrane_boundary) return;
+      servo.set_side_lengths(servo_lengths(b, true));
+      membrane.apply(world, sigma3, t);
+      membrane.follow_platens(world, world.walls()[kBottom].velocity.y, world.walls()[kTop].velocity.y);
+    };
+    auto leaked = [&](std::string* message) {
+      if (!membrane_boundary) return false;
+      const BoxGeometry b = box_of(world);
+      return !membrane.contains(world, specimen_particles, b.bottom, b.top, message);
+    };
+    // With the membrane the lateral walls are not servoed, and neither is the bottom platen:
+    // the membrane's end discs are held in y by the platens, so nothing else fixes the
+    // specimen's position along y; the fixed bottom platen does (the top one is servoed).
+    const std::array<bool, 4> all = membrane_boundary ? std::array<bool, 4>{false, false, false, true}
+                                                      : std::array<bool, 4>{true, true, true, true};
+
+    if (membrane_boundary) {
+      const double spring_step = membrane.spring_critical_time_step(world, sigma3, t);
+      if (!(dt < spring_step))
+        return finish(BiaxialSummary::kUnstable,
+                      format("time step too large for the membrane: dt = %.4g s, the chain springs "
+                             "oscillate with sqrt(m / 2 k_c) = %.4g s; lower the membrane stiffness "
+                             "factor or dt", dt, spring_step));
+    }
+
     // 3. Confinement: every wall to sigma_3.
     const auto t_conf = Clock::now();
     {
       BoxServo servo(o.servo);
-      const std::array<bool, 4> all{true, true, true, true};
+      if (membrane_boundary) drive_membrane(servo, geometry());
       const std::array<double, 4> target{sigma3, sigma3, sigma3, sigma3};
       bool steady = false;
       while (!steady) {
         if (sum.confinement_steps >= o.max_confinement_steps) {
           sum.confinement_time_s = seconds_since(t_conf);
-          const BoxStresses st = box_stresses(world, t);
+          const BoxStresses st = stresses(geometry(), true);
           return finish(BiaxialSummary::kServoFailed,
                         format("the confinement did not settle at %.4g MPa in %lld steps (walls "
                                "%.4g/%.4g/%.4g/%.4g MPa, unbalanced force ratio %.3g)",
                                sigma3 * 1e-6, static_cast<long long>(o.max_confinement_steps),
                                st.side[0] * 1e-6, st.side[1] * 1e-6, st.side[2] * 1e-6,
-                               st.side[3] * 1e-6, unbalanced_force_ratio(world)));
+                               st.side[3] * 1e-6, unbalanced_force_ratio(world, specimen_particles)));
         }
         if (o.max_steps > 0 && total_steps() >= o.max_steps) {
           sum.confinement_time_s = seconds_since(t_conf);
@@ -287,17 +385,34 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
           return unstable("confinement");
         }
         ++sum.confinement_steps;
-        servo.update(world, all, target, t, dt);
+        if (membrane_boundary) {
+          const BoxGeometry b = geometry();
+          servo.set_side_lengths(servo_lengths(b, true));
+          servo.update(world, all, target, t, dt);
+          drive_membrane(servo, b);
+          std::string leak;
+          if (sum.confinement_steps % kDtUpdateEvery == 0 && leaked(&leak)) {
+            sum.confinement_time_s = seconds_since(t_conf);
+            return finish(BiaxialSummary::kUnstable, "confinement: " + leak);
+          }
+        } else {
+          servo.update(world, all, target, t, dt);
+        }
         if (sum.confinement_steps % o.check_every == 0) {
-          const BoxStresses st = box_stresses(world, t);
+          const BoxStresses st = stresses(geometry(), true);
           bool within = true;
-          for (double v : st.side) within = within && std::abs(v / sigma3 - 1.0) <= o.confinement_tolerance;
-          steady = within && unbalanced_force_ratio(world) <= o.quasi_static_ratio;
+          // Every wall (membrane: the membranes and the servoed top platen; the fixed bottom
+          // platen carries what the end widths leave, see membrane.h).
+          for (int k = 0; k < 4; ++k)
+            if (!(membrane_boundary && k == kBottom))
+              within = within && std::abs(st.side[k] / sigma3 - 1.0) <= o.confinement_tolerance;
+          steady = within && unbalanced_force_ratio(world, specimen_particles) <= o.quasi_static_ratio;
         }
         if (o.dt <= 0.0 && sum.confinement_steps % kDtUpdateEvery == 0)
           update_dt(servo, world.critical_time_step());
       }
       BoxServo::stop(world, all);
+      if (membrane_boundary) membrane.follow_platens(world, 0.0, 0.0);
     }
     if (o.bond_after_confinement) bond_and_set_friction();
     sum.confinement_time_s = seconds_since(t_conf);
@@ -311,13 +426,14 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
                     format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at the "
                            "start of the loading (limit max_dt_ratio = %.3g); use a smaller dt",
                            dt, sum.max_dt_ratio, sum.dt_critical_s, o.max_dt_ratio));
-    const BoxGeometry b0 = box_of(world);
+    const BoxGeometry b0 = geometry();
     r.start_box = b0;
     const double platen_speed = 0.5 * o.strain_rate * b0.height();
     world.walls()[kBottom].velocity = Vec2{0.0, platen_speed};
     world.walls()[kTop].velocity = Vec2{0.0, -platen_speed};
     BoxServo servo(o.servo);
-    const std::array<bool, 4> lateral{true, true, false, false};
+    const std::array<bool, 4> lateral{!membrane_boundary, !membrane_boundary, false, false};
+    if (membrane_boundary) drive_membrane(servo, b0);
     const std::array<double, 4> target{sigma3, sigma3, 0.0, 0.0};
     // Broken bonds are counted from the bonding on (breaks during the confinement included).
     std::size_t breaks_seen = 0;
@@ -325,11 +441,14 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     count_breaks(world, breaks_seen, broken_t, broken_s);
     const double mean_diameter = 2.0 * mean_radius;
     const double load_time0 = world.time();
+    // World::time() is steps x the current dt; with dt re-evaluated (dt = 0) the loading time
+    // is the sum of the steps' dt instead.
+    double loading_time = 0.0;
 
     // The wall quantities of one step, and their means over a window of steps.
     auto sample = [&] {
-      const BoxGeometry b = box_of(world);
-      const BoxStresses st = box_stresses(world, t);
+      const BoxGeometry b = geometry();
+      const BoxStresses st = stresses(b);
       WallSample w;
       w.axial_strain = (b0.height() - b.height()) / b0.height();
       w.lateral_strain = (b0.width() - b.width()) / b0.width();
@@ -343,7 +462,7 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     auto make_row = [&](int64_t step, const WallSample& w) {
       BiaxialRow row;
       row.step = step;
-      row.time = world.time() - load_time0;
+      row.time = o.dt > 0.0 ? world.time() - load_time0 : loading_time;
       row.axial_strain = w.axial_strain;
       row.lateral_strain = w.lateral_strain;
       row.volumetric_strain = w.volumetric_strain;
@@ -358,7 +477,7 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       row.inertial_number = inertial_number(o.strain_rate, mean_diameter, material.density,
                                             0.5 * (row.sigma1 + row.sigma3));
       row.kinetic_energy_ratio = kinetic_energy_ratio(world);
-      row.unbalanced_force_ratio = unbalanced_force_ratio(world);
+      row.unbalanced_force_ratio = unbalanced_force_ratio(world, specimen_particles);
       return row;
     };
 
@@ -385,6 +504,7 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       }
       ++step;
       ++sum.loading_steps;
+      loading_time += dt;
       count_breaks(world, breaks_seen, broken_t, broken_s);
       const WallSample now = sample();
       row_mean.add(now);
@@ -443,8 +563,18 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
                              now.axial_strain);
         break;
       }
-      servo.update(world, lateral, target, t, dt);
+      if (membrane_boundary) {
+        drive_membrane(servo, geometry());
+      } else {
+        servo.update(world, lateral, target, t, dt);
+      }
       if (step % kDtUpdateEvery == 0) {
+        std::string leak;
+        if (leaked(&leak)) {
+          end = BiaxialSummary::kUnstable;
+          end_message = format("membrane leaked at axial strain %.4g: %s", now.axial_strain, leak.c_str());
+          break;
+        }
         // The contacts stiffen as sigma_1 grows: the critical step falls during the loading.
         // One evaluation serves the dt update (dt = 0) and the guard.
         const double critical = world.critical_time_step();

@@ -10,7 +10,11 @@
 //      line walls on the specimen's box (box_walls.h), wall friction options.wall_friction.
 //   2. Bonds between touching particles by the material's bond rule, then the working
 //      friction (options.bond_after_confinement moves this after step 3).
-//   3. Confinement: the four walls servo to sigma_3 until every wall stress is within
+//      With the membrane boundary (options.boundary, membrane.h) the lateral walls are moved
+//      out of the way (one box width beyond the sides) and a chain of discs on each side
+//      carries sigma_3 as a pressure; the platens are as with rigid walls.
+//   3. Confinement: the four walls (membrane: the two platens, with the membranes' pressure)
+//      servo to sigma_3 until every wall stress is within
 //      confinement_tolerance and the unbalanced force ratio below quasi_static_ratio.
 //   4. Loading: the platens (bottom and top walls) move towards each other at constant speed,
 //      each at strain_rate x H0 / 2 (H0 = height at the start of loading); the lateral walls
@@ -21,6 +25,8 @@
 // Measurements (compression positive; t = the stress thickness, reported as thickness_m):
 //   sigma_1 = (sigma_bottom + sigma_top) / 2, sigma_wall = platen force / (W t)
 //   sigma_3 = (sigma_left + sigma_right) / 2, sigma_wall = lateral force / (H t)
+//     (membrane: the x-resultant of the contact forces on a side's discs / (H t), and the
+//     width W is the mean width between the membranes, membrane.h)
 //   axial strain eps_a = (H0 - H) / H0, lateral strain eps_l = (W0 - W) / W0,
 //   volumetric strain eps_v = (A0 - A) / A0 with A = W H (area change), all from the walls;
 //   deviator q = sigma_1 - sigma_3.
@@ -68,6 +74,7 @@
 #include <vector>
 
 #include "experiments/material/dem_material.h"
+#include "experiments/biaxial/membrane.h"
 #include "experiments/biaxial/servo.h"
 #include "experiments/biaxial/specimen.h"
 
@@ -118,9 +125,17 @@ struct BiaxialOptions {
   /// finiteness checks of the World. Default 1e8.
   double energy_growth_factor = 1e8;
   ServoOptions servo;
+  /// The lateral boundary: rigid line walls servoed to sigma_3 (kRigid, the default and the
+  /// paper's), or a flexible membrane of chained discs carrying sigma_3 as a pressure
+  /// (kMembrane, membrane.h: the companion sand paper's and PFC's flexible boundary).
+  enum class Boundary { kRigid, kMembrane };
+  Boundary boundary = Boundary::kRigid;
+  MembraneOptions membrane;  ///< used with Boundary::kMembrane
 
   bool IsValid(std::string* error) const;
 };
+/// "rigid" / "membrane".
+const char* to_string(BiaxialOptions::Boundary boundary);
 
 /// One row of the curve (units in the CSV header, see write_biaxial_csv). The wall
 /// quantities (strains, stresses, width, height) are means over the steps since the previous
@@ -151,6 +166,7 @@ struct BiaxialSummary {
   int particles = 0;
   int threads = 0;
   int64_t bonds_created = 0;
+  int membrane_discs = 0;              ///< discs of the two membranes (0: rigid walls)
   int64_t bonds_broken_tension = 0;
   int64_t bonds_broken_shear = 0;
   int64_t confinement_steps = 0;

@@ -44,15 +44,17 @@ Vec2 outward_normal(BoxSide side) {
   return {};
 }
 
-BoxStresses box_stresses(const World& world, double thickness) {
-  const BoxGeometry b = box_of(world);
+BoxStresses box_stresses(const World& world, double thickness, const std::array<double, 4>& lengths) {
   const auto& w = world.walls();
   BoxStresses s;
-  for (int k = 0; k < 4; ++k) {
-    const double length = k < 2 ? b.height() : b.width();
-    s.side[k] = dot(w[k].force, outward_normal(static_cast<BoxSide>(k))) / (length * thickness);
-  }
+  for (int k = 0; k < 4; ++k)
+    s.side[k] = dot(w[k].force, outward_normal(static_cast<BoxSide>(k))) / (lengths[k] * thickness);
   return s;
+}
+
+BoxStresses box_stresses(const World& world, double thickness) {
+  const BoxGeometry b = box_of(world);
+  return box_stresses(world, thickness, {b.height(), b.height(), b.width(), b.width()});
 }
 
 BoxServo::BoxServo(const ServoOptions& options)
@@ -72,7 +74,9 @@ void BoxServo::update(World& world, const std::array<bool, 4>& selected,
     max_radius_ = *std::max_element(r.begin(), r.end());
   }
   const BoxGeometry b = box_of(world);
-  const BoxStresses s = box_stresses(world, thickness);
+  const std::array<double, 4> lengths =
+      has_lengths_ ? lengths_ : std::array<double, 4>{b.height(), b.height(), b.width(), b.width()};
+  const BoxStresses s = box_stresses(world, thickness, lengths);
   const bool refresh = calls_ % options_.stiffness_update_every == 0;
   // Candidates for the wall contacts: particles within one largest radius of the wall,
   // refreshed every kCandidateRefresh calls (a particle moves far less than that in between).
@@ -82,7 +86,7 @@ void BoxServo::update(World& world, const std::array<bool, 4>& selected,
   const double v_max = max_velocity(dt, min_radius_);
   for (int k = 0; k < 4; ++k) {
     if (!selected[k]) continue;
-    const double area = (k < 2 ? b.height() : b.width()) * thickness;
+    const double area = lengths[k] * thickness;
     const Vec2 n = outward_normal(static_cast<BoxSide>(k));
     if (refresh) {
       if (new_candidates) candidates_[k] = particles_near_wall(world, k, max_radius_);

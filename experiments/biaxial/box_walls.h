@@ -51,6 +51,9 @@ struct BoxStresses {
   double sigma_y() const { return 0.5 * (side[kBottom] + side[kTop]); }
 };
 BoxStresses box_stresses(const World& world, double thickness);
+/// The same with given side lengths [m] by BoxSide instead of the box's (the membrane test:
+/// the platens' loaded length is the mean width between the membranes, membrane.h).
+BoxStresses box_stresses(const World& world, double thickness, const std::array<double, 4>& lengths);
 
 /// Outward unit normal of a side.
 Vec2 outward_normal(BoxSide side);
@@ -70,6 +73,9 @@ class BoxServo {
   static void stop(World& world, const std::array<bool, 4>& selected);
   /// Forces a gain refresh at the next update (after a change of dt or of the phase).
   void refresh() { calls_ = 0; }
+  /// Side lengths [m] by BoxSide for the stresses and areas of the following updates, instead
+  /// of the box's (the membrane test's platens: the mean width between the membranes).
+  void set_side_lengths(const std::array<double, 4>& lengths) { lengths_ = lengths; has_lengths_ = true; }
   /// The clamp in use [m/s] for a time step dt and smallest radius r_min.
   double max_velocity(double dt, double min_radius) const;
   const WallServo& servo(BoxSide side) const { return servos_[side]; }
@@ -81,6 +87,8 @@ class BoxServo {
   std::array<std::vector<int>, 4> candidates_;  // particle ids near each wall
   int64_t calls_ = 0, candidates_call_ = 0;
   double min_radius_ = -1.0, max_radius_ = 0.0;
+  std::array<double, 4> lengths_{};
+  bool has_lengths_ = false;
 };
 
 }  // namespace demcal::biaxial

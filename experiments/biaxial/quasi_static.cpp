@@ -1,5 +1,6 @@
 #include "experiments/biaxial/quasi_static.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "solver/world.h"
@@ -7,6 +8,10 @@
 namespace demcal::biaxial {
 
 double unbalanced_force_ratio(const World& world) {
+  return unbalanced_force_ratio(world, world.num_particles());
+}
+
+double unbalanced_force_ratio(const World& world, int particles) {
   double contact_sum = 0.0;
   int64_t contact_count = 0;
   for (const ContactView& c : world.contacts()) {
@@ -18,7 +23,7 @@ double unbalanced_force_ratio(const World& world) {
   const auto& groups = world.groups();
   double unbalanced_sum = 0.0;
   int64_t free_count = 0;
-  for (int i = 0; i < world.num_particles(); ++i) {
+  for (int i = 0; i < std::min(particles, world.num_particles()); ++i) {
     if (!world.active(i) || (groups[group[i]].fix & (kFixX | kFixY)) == (kFixX | kFixY)) continue;
     unbalanced_sum += norm(force[i]);
     ++free_count;

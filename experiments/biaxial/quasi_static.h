@@ -20,6 +20,9 @@ namespace demcal::biaxial {
 
 /// R [-] as defined above; 0 when there is no contact force at all.
 double unbalanced_force_ratio(const World& world);
+/// The same with only the particles of id < `particles` as the free particles (the others,
+/// e.g. a membrane's discs, carry external forces that their contact forces balance).
+double unbalanced_force_ratio(const World& world, int particles);
 
 /// Kinetic energy over elastic energy (normal, shear and bond springs) [-]; 0 when both are 0.
 double kinetic_energy_ratio(const World& world);
