@@ -239,10 +239,13 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     if (!membrane_boundary) {
       setup.walls = make_box_walls(specimen.box, extension, 1);
     } else {
-      // The lateral walls stay the first two walls (box_walls.h) but one box width out of the
-      // way; the membranes carry sigma_3.
-      setup.walls = make_box_walls(specimen.box, extension, 1);
-      const double w = specimen.box.width();
+      // The lateral walls stay the first two walls (box_walls.h) but far out of the way; the
+      // membranes carry sigma_3.
+      // Platens as long as the specimen is high beyond each side: after a shear band the
+      // membrane's top end may move sideways by a good part of the width.
+      setup.walls = make_box_walls(
+          specimen.box, std::max(extension, std::max(specimen.box.width(), specimen.box.height())), 1);
+      const double w = 2.0 * std::max(specimen.box.width(), specimen.box.height());
       for (int k : {kLeft, kRight}) {
         const double shift = k == kLeft ? -w : w;
         setup.walls[k].p1.x += shift;

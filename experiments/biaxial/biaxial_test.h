@@ -11,8 +11,9 @@
 //   2. Bonds between touching particles by the material's bond rule, then the working
 //      friction (options.bond_after_confinement moves this after step 3).
 //      With the membrane boundary (options.boundary, membrane.h) the lateral walls are moved
-//      out of the way (one box width beyond the sides) and a chain of discs on each side
-//      carries sigma_3 as a pressure; the platens are as with rigid walls.
+//      out of the way (twice the larger box side beyond the sides), the platens reach the
+//      larger box side beyond each side, and a chain of discs on each side carries sigma_3 as
+//      a pressure.
 //   3. Confinement: the four walls (membrane: the two platens, with the membranes' pressure)
 //      servo to sigma_3 until every wall stress is within
 //      confinement_tolerance and the unbalanced force ratio below quasi_static_ratio.
