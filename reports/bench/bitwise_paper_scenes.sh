@@ -25,7 +25,7 @@ run shortening shortening data/shortening/li2022.toml --from ../shared/data/li20
 # Output paths and wall-clock fields blanked (JSON "seconds"/"output_dir"/"run_dir" values,
 # the wall_time_s column of tests.csv), everything else byte for byte.
 normalise() {
-  sed -E -e "s|$OUT/(old\|new)|OUT|g" -e 's/("(seconds\|wall_time_s\|output_dir\|run_dir)": )[^,}]*/\1X/g' "$1" |
+  sed -E -e "s#$OUT/(old|new)#OUT#g" -e 's#("(seconds|wall_time_s|output_dir|run_dir)": )[^,}]*#\1X#g' "$1" |
     { case "$1" in *tests.csv) sed -E 's/,[0-9.e+-]+$/,X/' ;; *) cat ;; esac; }
 }
 fail=0
