@@ -13,6 +13,7 @@
 #include "exit_codes.h"
 #include "experiments/lab/brazilian_test.h"
 #include "experiments/lab/lab_test.h"
+#include "experiments/lab/repose_test.h"
 #include "experiments/lab/ucs_test.h"
 #include "experiments/material/material_file.h"
 #include "experiments/scene/config_error.h"
@@ -27,6 +28,7 @@ using lab::LabSummaryFile;
 using lab::LabTestFunction;
 using lab::Property;
 using lab::PropertySpread;
+using lab::ReposeOptions;
 using lab::UcsOptions;
 
 namespace {
@@ -46,7 +48,8 @@ std::string quiet_line(const LabSeedsResult& r, const std::vector<std::string>& 
   return line + " " + lab::to_string(r.status) + "\n";
 }
 
-void add_common_options(CLI::App* cmd, LabArguments& a) {
+// The options of every lab command: the material, the outputs, the seeds and threads.
+void add_seed_options(CLI::App* cmd, LabArguments& a) {
   cmd->add_option("material", a.material, "Material file (TOML, docs/materials.md)")->required();
   cmd->add_option("--out", a.out, "Output folder (default out/" + cmd->get_name() + "_<material name>)");
   cmd->add_option("--seed", a.seed, "First specimen seed (default 1)");
@@ -56,6 +59,16 @@ void add_common_options(CLI::App* cmd, LabArguments& a) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--jobs", a.jobs, "Seeds run at the same time (default 0: cores / threads)")
       ->check(CLI::NonNegativeNumber);
+}
+
+void add_output_flags(CLI::App* cmd, LabArguments& a) {
+  cmd->add_flag("--no-figures", a.no_figures, "Do not draw the figures");
+  cmd->add_flag("--quiet", a.quiet, "Only the summary line(s) on stdout");
+}
+
+// The options of the platen tests (ucs, brazilian).
+void add_common_options(CLI::App* cmd, LabArguments& a) {
+  add_seed_options(cmd, a);
   cmd->add_option("--compaction", a.compaction_mpa, "Specimen compaction stress [MPa] (default 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--dt", a.dt, "Time step [s] of the test (default 0.05; the specimen is prepared at 0.05 s)")
@@ -65,8 +78,7 @@ void add_common_options(CLI::App* cmd, LabArguments& a) {
   cmd->add_option("--post-peak-stop", a.stop_fraction,
                   "Stop when the load falls below this fraction of the peak (default 0.5)")
       ->check(CLI::Range(0.01, 0.99));
-  cmd->add_flag("--no-figures", a.no_figures, "Do not draw the figures");
-  cmd->add_flag("--quiet", a.quiet, "Only the summary line(s) on stdout");
+  add_output_flags(cmd, a);
   cmd->footer("Procedures, options and outputs: docs/lab-tests.md. Material format: docs/materials.md "
               "(example: data/materials/li2022.toml).\nExit codes: 0 every seed finished, 2 a bad material "
               "file or command line, 3 a test did not finish (unstable, no peak, specimen failed), 1 an "
@@ -246,6 +258,60 @@ int run_brazilian_command(const BrazilianArguments& a, std::ostream& out, std::o
       err << "warning: no tensile strength measured: no UCS / tensile strength ratio\n";
   }
   return code;
+}
+
+CLI::App* add_repose_command(CLI::App& app, ReposeArguments& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "repose", "Angle of repose of a granular DEM material: a block collapses onto a base; the slope of "
+                "the heap's flanks over specimen seeds");
+  add_seed_options(cmd, a);
+  cmd->add_option("--friction", a.friction, "Particle friction [-] (default: the material's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--base-friction", a.base_friction, "Friction of the base [-] (default: the particle friction)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--width", a.width, "Block width W0 [m] (default 0.10)")->check(CLI::PositiveNumber);
+  cmd->add_option("--height", a.height, "Block height H0 [m] (default 0.025)")->check(CLI::PositiveNumber);
+  cmd->add_option("--base-length", a.base_length, "Length of the base [m] (default 3 x width)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--gravity", a.gravity, "Gravity [m/s^2] (default 10)")->check(CLI::PositiveNumber);
+  cmd->add_option("--compaction-stress", a.compaction_pa,
+                  "Compaction stress of the block [Pa] (default: half its weight stress, about 133 Pa for the "
+                  "companion paper's sand)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--dt", a.dt, "Time step [s] (default: 0.4 x the critical time step, at each phase)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-time", a.max_time, "Collapse time after which a heap not at rest ends the test [s] "
+                                            "(default 10)")
+      ->check(CLI::PositiveNumber);
+  add_output_flags(cmd, a);
+  cmd->footer("Procedure, options and outputs: docs/lab-tests.md (angle of repose). Material format: "
+              "docs/materials.md.\nExit codes: 0 every seed finished, 2 a bad material file or command line, "
+              "3 a test did not finish (unstable, not at rest, block failed), 1 an output error.\n");
+  return cmd;
+}
+
+int run_repose_command(const ReposeArguments& a, std::ostream& out, std::ostream& err) {
+  const std::optional<material::DemMaterial> material = read_material(a.material, err);
+  if (!material) return kExitInvalidInput;
+  ReposeOptions o;
+  o.threads = a.threads;
+  if (!std::isnan(a.friction)) o.friction = a.friction;
+  if (!std::isnan(a.base_friction)) o.base_friction = a.base_friction;
+  if (!std::isnan(a.width)) o.width = a.width;
+  if (!std::isnan(a.height)) o.height = a.height;
+  if (!std::isnan(a.base_length)) o.base_length = a.base_length;
+  if (!std::isnan(a.gravity)) o.gravity = a.gravity;
+  if (!std::isnan(a.compaction_pa)) o.compaction_stress = a.compaction_pa;
+  if (!std::isnan(a.dt)) o.dt = a.dt;
+  if (!std::isnan(a.max_time)) o.max_collapse_time = a.max_time;
+  std::string problem;
+  if (!o.IsValid(&problem)) {
+    err << "error: " << problem << "\n";
+    return kExitInvalidInput;
+  }
+  return run_and_report("repose", lab::repose_test(o), lab::describe(o), *material, a,
+                        {"repose_angle_deg", "repose_angle_left_deg", "repose_angle_right_deg", "heap_height"}, out,
+                        err);
 }
 
 }  // namespace demcal::cli

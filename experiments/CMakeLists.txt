@@ -59,3 +59,6 @@ target_include_directories(demcal_experiments
 target_link_libraries(demcal_experiments
   PUBLIC demcal_solver nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
+
+# The angle-of-repose test of the lab family (docs/lab-tests.md).
+target_sources(demcal_experiments PRIVATE lab/repose_test.cpp)

@@ -14,3 +14,8 @@ add_test(NAME unit COMMAND demcal_tests "~[slow]" --order decl)
 add_test(NAME slow COMMAND demcal_tests "[slow]" --order decl)
 set_tests_properties(slow PROPERTIES LABELS slow)
 set_tests_properties(unit slow PROPERTIES ENVIRONMENT "DEMCAL_SHARED_DIR=${DEMCAL_SHARED_DIR}")
+
+# tests/test_lab_repose.cpp runs the `demcal repose` command in-process (its parser and runner,
+# apps/lab_command.h): the command's sources are compiled into the tests as well.
+target_sources(demcal_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/lab_command.cpp ${CMAKE_SOURCE_DIR}/apps/figure_script.cpp)
+target_link_libraries(demcal_tests PRIVATE CLI11::CLI11)

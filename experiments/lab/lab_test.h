@@ -7,7 +7,9 @@
 // Members of the family (one header pair each):
 //   "ucs"        unconfined compression          experiments/lab/ucs_test.h
 //   "brazilian"  indirect tension of a disc      experiments/lab/brazilian_test.h
-//   (the biaxial test, the angle of repose: to join)
+//   "repose"     angle of repose of a granular   experiments/lab/repose_test.h
+//                material (a collapsing block)
+//   (the biaxial test: to join)
 // Shared pieces: the World of a lab test and its tables (lab_world.h), the two loading
 // platens and the relaxation between them (platens.h), the curve analysis (curve_fit.h).
 // docs/lab-tests.md describes the procedures, every option and every output.

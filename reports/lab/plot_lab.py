@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Draw the figures of a demcal lab test (ucs or brazilian): curves and fracture patterns.
+"""Draw the figures of a demcal lab test (ucs, brazilian or repose): curves, fracture patterns, heaps.
 
     /usr/bin/python3 reports/lab/plot_lab.py DIR [--quiet]
     /usr/bin/python3 reports/lab/plot_lab.py --self-test
@@ -9,7 +9,9 @@ with the tangent of Young's modulus at 50 % of the peak and the crack initiation
 lateral and volumetric strains; broken bonds) and DIR/fracture.png; for a `demcal brazilian`
 folder, DIR/force_displacement.png (platen force and nominal tensile stress 2F/(pi D t)
 against the platen displacement; broken bonds) and DIR/fracture.png (the final particles as
-small dots and the broken bonds coloured by mode, with the central band of the crack check).
+small dots and the broken bonds coloured by mode, with the central band of the crack check);
+for a `demcal repose` folder, DIR/heap.png (the first seed's final particles, the free surface
+of every seed, the fitted flank lines with their angles, and the rest ratio of the collapse).
 Prints the paths unless --quiet. Needs only numpy and matplotlib (Agg backend). Exits with
 status 2 and a message naming the file and the problem on missing or bad input.
 
@@ -28,9 +30,13 @@ Curve CSV: '#' comment lines, a header of name[unit] columns read by name, numer
     ucs: axial_strain[-], lateral_strain[-], volumetric_strain[-], axial_stress[Pa],
          bonds_broken_tension[-], bonds_broken_shear[-];
     brazilian: platen_displacement[m], force[N], tensile_stress[Pa], bonds_broken_tension[-],
-         bonds_broken_shear[-].
+         bonds_broken_shear[-];
+    repose: x[m], surface_height[m] (the surface above the base, 0 for an empty bin).
 breaks CSV: step[-], x[m], y[m], mode[-] (0 tension, 1 shear); particles CSV: x[m], y[m],
-    radius[m].
+    radius[m]; history CSV (repose): time[s], rest_ratio[-], particles[-].
+repose run figures used: base_y [m] (heights are above it), base_left, base_right [m],
+    fit_<left|right>_slope [-], fit_<left|right>_intercept [m] (surface_height = intercept +
+    slope x), fit_<left|right>_x_min, fit_<left|right>_x_max [m].
 """
 import argparse
 import json
@@ -51,7 +57,10 @@ CURVE_COLUMNS = {
             "bonds_broken_tension", "bonds_broken_shear"),
     "brazilian": ("platen_displacement", "force", "tensile_stress",
                   "bonds_broken_tension", "bonds_broken_shear"),
+    "repose": ("x", "surface_height"),
 }
+TABLE_COLUMNS = {"breaks": ("x", "y", "mode", "step"), "particles": ("x", "y", "radius"),
+                 "history": ("time", "rest_ratio", "particles")}
 STRESS_COLUMNS = ("axial_stress", "tensile_stress")
 MODE_COLOURS = {0: ("tab:red", "tension"), 1: ("tab:blue", "shear")}
 
@@ -91,9 +100,10 @@ def value(entry, group, key):
 
 
 def read_summary(directory):
-    """DIR/summary.json -> (summary, seeds); each seed: number, ok, curve, breaks, particles.
+    """DIR/summary.json -> (summary, seeds); each seed: number, ok, curve and its tables.
 
-    Curves and tables are read when the summary names them (breaks and particles may be None).
+    Curves and tables are read when the summary names them (breaks, particles and history may
+    be None).
     """
     path = os.path.join(directory, "summary.json")
     try:
@@ -114,15 +124,14 @@ def read_summary(directory):
         if not isinstance(s, dict) or "seed" not in s or "status" not in s:
             raise InputError(f"{path}: seeds[{i}] needs 'seed' and 'status'")
         seed = {"seed": s["seed"], "ok": s["status"] == "ok", "status": s["status"],
-                "entry": s, "curve": None, "breaks": None, "particles": None}
+                "entry": s, "curve": None, "breaks": None, "particles": None, "history": None}
         if s.get("curve"):
             seed["curve"] = read_curve(os.path.join(directory, s["curve"]), test)
         tables = s.get("tables") or {}
-        for name in ("breaks", "particles"):
+        for name, cols in TABLE_COLUMNS.items():
             if tables.get(name):
                 p = os.path.join(directory, tables[name])
                 t = read_table(p, allow_empty=True)
-                cols = ("x", "y", "mode", "step") if name == "breaks" else ("x", "y", "radius")
                 seed[name] = {c: column(t, c, p) for c in cols}
         seeds.append(seed)
     return summary, seeds
@@ -289,10 +298,104 @@ def plot_fracture(summary, seeds, out):
     plt.close(fig)
 
 
+def plot_repose(summary, seeds, out):
+    """The heap of the first seed (particles, surface, fitted flanks) and the rest ratio."""
+    from matplotlib.collections import EllipseCollection
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10.0, 5.5), gridspec_kw={"height_ratios": [1.6, 1]})
+    first = next((s for s in seeds if s["particles"] is not None), None)
+    base_y = value(first["entry"], "run", "base_y") if first else None
+    base_y = base_y if base_y is not None else 0.0
+    cm = 100.0
+    if first is not None:
+        p = first["particles"]
+        if len(p["x"]):
+            # Discs to scale: widths and heights in data units (cm).
+            diameters = 2 * cm * p["radius"]
+            top.add_collection(EllipseCollection(diameters, diameters, np.zeros_like(diameters), units="xy",
+                                                 offsets=np.column_stack([cm * p["x"], cm * (p["y"] - base_y)]),
+                                                 offset_transform=top.transData, facecolors="0.75",
+                                                 edgecolors="none"))
+            top.plot([], [], "o", color="0.75", ms=5, label=f"particles ({len(p['x'])})")
+    drawn = [s for s in seeds if s["curve"] is not None]
+    for k, s in enumerate(drawn):
+        c, is_first = s["curve"], k == 0
+        top.step(cm * c["x"], cm * c["surface_height"], where="mid", color="k" if is_first else "0.45",
+                 **style(s, is_first), label="free surface (top per bin)" if is_first else None)
+        if not is_first:
+            continue
+        # The fits of a seed that did not finish (e.g. frictionless grains still spreading)
+        # are drawn dashed: a measurement at the time limit, not at rest.
+        e, ls = s["entry"], "-" if s["ok"] else "--"
+        for side, colour in (("left", "tab:red"), ("right", "tab:blue")):
+            slope, intercept = value(e, "run", f"fit_{side}_slope"), value(e, "run", f"fit_{side}_intercept")
+            x0, x1 = value(e, "run", f"fit_{side}_x_min"), value(e, "run", f"fit_{side}_x_max")
+            angle = value(e, "properties", f"repose_angle_{side}_deg")
+            if None in (slope, intercept, x0, x1):
+                continue
+            pad = 0.15 * (x1 - x0)
+            xs = np.array([x0 - pad, x1 + pad])
+            top.plot(cm * xs, cm * (intercept + slope * xs), color=colour, lw=1.8, ls=ls,
+                     label=f"{side} flank fit: {angle:.3g} deg" if angle is not None else f"{side} flank fit")
+            top.plot(cm * np.array([x0, x1]), cm * (intercept + slope * np.array([x0, x1])), "|", color=colour, ms=10)
+    first_entry = drawn[0]["entry"] if drawn else (first["entry"] if first else {})
+    left, right = value(first_entry, "run", "base_left"), value(first_entry, "run", "base_right")
+    if left is not None and right is not None:
+        top.plot([cm * left, cm * right], [0, 0], color="k", lw=2.5, solid_capstyle="butt", label="base")
+    # The view: the heap (its particles, else its surface) with a margin, to scale.
+    if first is not None and len(first["particles"]["x"]):
+        p = first["particles"]
+        x0, x1 = np.min(p["x"] - p["radius"]), np.max(p["x"] + p["radius"])
+        y1 = np.max(p["y"] + p["radius"]) - base_y
+    elif drawn and np.any(drawn[0]["curve"]["surface_height"] > 0):
+        c = drawn[0]["curve"]
+        occupied = c["x"][c["surface_height"] > 0]
+        x0, x1, y1 = occupied.min(), occupied.max(), c["surface_height"].max()
+    else:
+        x0, x1, y1 = (left, right, 0.01) if left is not None and right is not None else (0.0, 0.1, 0.01)
+    margin = 0.08 * (x1 - x0) + 1e-12
+    top.set_xlim(cm * (x0 - margin), cm * (x1 + margin))
+    top.set_ylim(-0.15 * cm * y1, 1.3 * cm * y1)
+    # To scale, unless the heap is so flat that it would be a line: then the heights are
+    # stretched by a whole factor, said on the axis.
+    shape = 1.45 * y1 / (x1 - x0 + 2 * margin)
+    stretch = max(1, int(round(0.2 / shape))) if shape > 0 else 1
+    top.set_aspect(stretch, adjustable="box")
+    handles, _ = top.get_legend_handles_labels()
+    top.legend(handles=handles + status_handles(drawn), fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    top.set_xlabel("x [cm]")
+    top.set_ylabel("height above the base [cm]" + (f"\n(heights x {stretch})" if stretch > 1 else ""))
+    mean = (summary.get("summary") or {}).get("repose_angle_deg") or {}
+    title = f"{summary.get('material', '?')}: angle of repose (collapse of a block)"
+    if isinstance(mean.get("mean"), (int, float)):
+        title += f": {mean['mean']:.3g} deg"
+        if mean.get("count", 0) > 1 and isinstance(mean.get("std"), (int, float)):
+            title += f" $\\pm$ {mean['std']:.2g} over {mean['count']} seeds"
+    top.set_title(title, fontsize=10)
+    for k, s in enumerate(x for x in seeds if x["history"] is not None):
+        h = s["history"]
+        positive = h["rest_ratio"] > 0
+        bottom.semilogy(h["time"][positive], h["rest_ratio"][positive], color="k" if k == 0 else "0.45",
+                        **style(s, k == 0))
+    threshold = ((summary.get("options") or {}).get("rest_energy_ratio") or {}).get("value")
+    if isinstance(threshold, (int, float)):
+        bottom.axhline(threshold, color="tab:green", lw=0.8, ls=":", label=f"rest threshold {threshold:g}")
+        bottom.legend(fontsize=7)
+    bottom.set_xlabel("time since the release [s]")
+    bottom.set_ylabel("K / (M g d) [-]")
+    bottom.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+
+
 def draw(directory):
     """Draws the figures of DIR; returns the paths written."""
     summary, seeds = read_summary(directory)
     names = []
+    if summary["test"] == "repose":
+        names.append(os.path.join(directory, "heap.png"))
+        plot_repose(summary, seeds, names[-1])
+        return names
     if summary["test"] == "ucs":
         names.append(os.path.join(directory, "stress_strain.png"))
         plot_ucs(summary, seeds, names[-1])
@@ -305,7 +408,7 @@ def draw(directory):
 
 
 def self_test():
-    """Draw a synthetic UCS and Brazilian folder; check that bad input is rejected."""
+    """Draw a synthetic UCS, Brazilian and repose folder; check that bad input is rejected."""
     with tempfile.TemporaryDirectory() as tmp:
         eps = np.linspace(0, 0.03, 40)
         stress = 1e9 * eps * np.exp(-eps / 0.015)
@@ -372,7 +475,58 @@ def self_test():
             f.write("x[m],y[m],radius[m]\n0,0,1\n")
         written = draw(bra_dir)
         assert all(os.path.getsize(p) > 0 for p in written), written
-    print("self-test passed: synthetic ucs and brazilian folders drawn, bad input rejected")
+        self_test_repose(tmp)
+    print("self-test passed: synthetic ucs, brazilian and repose folders drawn, bad input rejected")
+
+
+def self_test_repose(tmp):
+    """A synthetic 35 degree heap: drawn; a profile without its height column is rejected."""
+    rep_dir = os.path.join(tmp, "repose")
+    os.makedirs(os.path.join(rep_dir, "curves"))
+    r, slope, base_y = 2e-4, np.tan(np.radians(35.0)), 0.1
+    xs, ys = [], []
+    for row in range(40):
+        y = r + row * np.sqrt(3) * r
+        for x in np.arange(-0.02 + (row % 2) * r, 0.02, 2 * r):
+            if y + r <= slope * (0.02 - abs(x)) + r:
+                xs.append(x)
+                ys.append(base_y + y)
+    with open(os.path.join(rep_dir, "curves", "p.csv"), "w") as f:
+        f.write("# synthetic\nx[m],y[m],radius[m]\n" + "".join(f"{x},{y},{r}\n" for x, y in zip(xs, ys)))
+    bins = np.arange(-0.03 + r, 0.03, 2 * r)
+    with open(os.path.join(rep_dir, "curves", "c.csv"), "w") as f:
+        f.write("x[m],surface_height[m]\n" + "".join(f"{x},{max(0.0, slope * (0.02 - abs(x)))}\n" for x in bins))
+    with open(os.path.join(rep_dir, "curves", "h.csv"), "w") as f:
+        f.write("time[s],rest_ratio[-],particles[-]\n" + "".join(
+            f"{t},{10 ** (-2 - 8 * t)},{len(xs)}\n" for t in np.linspace(0.01, 1, 50)))
+    run = {"base_y": {"value": base_y, "unit": "m"}, "base_left": {"value": -0.03, "unit": "m"},
+           "base_right": {"value": 0.03, "unit": "m"}}
+    for side, sign in (("left", 1), ("right", -1)):
+        run[f"fit_{side}_slope"] = {"value": sign * slope, "unit": "-"}
+        run[f"fit_{side}_intercept"] = {"value": 0.02 * slope, "unit": "m"}
+        run[f"fit_{side}_x_min"] = {"value": -0.017 if sign > 0 else 0.003, "unit": "m"}
+        run[f"fit_{side}_x_max"] = {"value": -0.003 if sign > 0 else 0.017, "unit": "m"}
+    entry = {"seed": 1, "status": "ok", "curve": "curves/c.csv", "run": run,
+             "properties": {"repose_angle_deg": {"value": 35.0, "unit": "deg"},
+                            "repose_angle_left_deg": {"value": 35.0, "unit": "deg"},
+                            "repose_angle_right_deg": {"value": 35.0, "unit": "deg"}},
+             "tables": {"particles": "curves/p.csv", "history": "curves/h.csv"}}
+    summary = {"test": "repose", "material": "synthetic",
+               "options": {"rest_energy_ratio": {"value": 1e-6, "unit": "-"}},
+               "summary": {"repose_angle_deg": {"unit": "deg", "count": 2, "mean": 35.0, "std": 0.5}},
+               "seeds": [entry, dict(entry, seed=2, status="not_finished", run={})]}
+    with open(os.path.join(rep_dir, "summary.json"), "w") as f:
+        json.dump(summary, f)
+    written = draw(rep_dir)
+    assert [os.path.basename(p) for p in written] == ["heap.png"], written
+    assert all(os.path.getsize(p) > 0 for p in written), written
+    with open(os.path.join(rep_dir, "curves", "c.csv"), "w") as f:
+        f.write("x[m],height[m]\n0,0\n")
+    try:
+        draw(rep_dir)
+        raise AssertionError("a profile without surface_height was accepted")
+    except InputError as e:
+        assert "c.csv" in str(e) and "surface_height" in str(e), e
 
 
 def main():
