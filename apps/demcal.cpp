@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   CLI::App* ucs = demcal::cli::add_ucs_command(app, ucs_args);
   demcal::cli::BrazilianArguments brazilian_args;
   CLI::App* brazilian = demcal::cli::add_brazilian_command(app, brazilian_args);
+  demcal::cli::ReposeArguments repose_args;
+  CLI::App* repose = demcal::cli::add_repose_command(app, repose_args);
 
   demcal::cli::AnalyzeArguments analyze_args;
   CLI::App* analyze = demcal::cli::add_analyze_command(app, analyze_args);
@@ -80,5 +82,6 @@ int main(int argc, char** argv) {
   if (biaxial->parsed()) return demcal::cli::run_biaxial_command(biaxial_args, std::cout, std::cerr);
   if (ucs->parsed()) return demcal::cli::run_ucs_command(ucs_args, std::cout, std::cerr);
   if (brazilian->parsed()) return demcal::cli::run_brazilian_command(brazilian_args, std::cout, std::cerr);
+  if (repose->parsed()) return demcal::cli::run_repose_command(repose_args, std::cout, std::cerr);
   return demcal::cli::kExitInvalidInput;
 }

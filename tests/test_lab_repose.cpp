@@ -264,7 +264,7 @@ TEST_CASE("repose: without friction the heap spreads nearly flat and never rests
   check_sane(r);
   INFO(r.message);
   // Frictionless grains on a frictionless base spread to its ends and pour off them: no rest
-  // within max_collapse_time (3 s here, 6 s of computing), the angle then a few degrees.
+  // within max_collapse_time (3 s here, 4-6 s of computing), the angle then a few degrees.
   CHECK(r.status == LabResult::kNotFinished);
   CHECK(r.message.find("frictionless grains") != std::string::npos);
   CHECK(angle(r) < 5.0);
@@ -432,8 +432,8 @@ TEST_CASE("demcal repose: exit codes, the file or option named, summary.json com
 
 TEST_CASE("repose of the companion paper's sand, 3 cm x 1 cm block: about 40 deg at 0.3, 10 at 0.1",
           "[lab][repose][slow]") {
-  // 1,861 discs; 13 s at friction 0.3, 21 s at 0.1 on one core. The default block (15,506
-  // discs, 5 min a seed) is measured in docs/lab-tests.md.
+  // 1,861 discs; 30 s for both on one core. The default block (15,506 discs, 4-7 min a seed)
+  // is measured in docs/lab-tests.md.
   ReposeOptions o = small_block(0.3);
   o.width = 0.03;
   o.height = 0.01;
