@@ -312,23 +312,35 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
 
     // The boundary's geometry and stresses: the four walls, or the platens and the membranes
     // (the box's width is then the mean width between the membranes).
+    // The membranes' measure of the current step: positions, contact forces and platen gap
+    // change only in World::step(), so one evaluation per step serves the geometry, the
+    // stresses and the servo lengths.
+    Membrane::Measure membrane_now;
+    int64_t membrane_step = -1;
+    auto measured = [&]() -> const Membrane::Measure& {
+      if (membrane_step != world.step_count()) {
+        membrane_now = membrane.measure(world, box_of(world).height(), t);
+        membrane_step = world.step_count();
+      }
+      return membrane_now;
+    };
     auto geometry = [&]() -> BoxGeometry {
       BoxGeometry b = box_of(world);
       if (!membrane_boundary) return b;
-      const double width = membrane.measure(world, b.height(), t).width;
+      const double width = measured().width;
       return BoxGeometry{0.0, width, b.bottom, b.top};
     };
     // The platens' loaded lengths: the box's width, or (membrane, while they are servoed) the
     // width between the membranes at each end (membrane.h).
     auto servo_lengths = [&](const BoxGeometry& b, bool ends) -> std::array<double, 4> {
       if (!membrane_boundary || !ends) return {b.height(), b.height(), b.width(), b.width()};
-      const Membrane::Measure m = membrane.measure(world, b.height(), t);
+      const Membrane::Measure& m = measured();
       return {b.height(), b.height(), m.bottom_width, m.top_width};
     };
     auto stresses = [&](const BoxGeometry& b, bool ends = false) -> BoxStresses {
       if (!membrane_boundary) return box_stresses(world, t);
       BoxStresses st = box_stresses(world, t, servo_lengths(b, ends));
-      const Membrane::Measure m = membrane.measure(world, b.height(), t);
+      const Membrane::Measure& m = measured();
       st.side[kLeft] = m.sigma[0];
       st.side[kRight] = m.sigma[1];
       return st;
