@@ -12,6 +12,10 @@ double unbalanced_force_ratio(const World& world) {
 }
 
 double unbalanced_force_ratio(const World& world, int particles) {
+  return unbalanced_force_ratio(world, particles, Vec2{});
+}
+
+double unbalanced_force_ratio(const World& world, int particles, const Vec2& gravity) {
   double contact_sum = 0.0;
   int64_t contact_count = 0;
   for (const ContactView& c : world.contacts()) {
@@ -19,13 +23,14 @@ double unbalanced_force_ratio(const World& world, int particles) {
     ++contact_count;
   }
   const auto& force = world.contact_forces();
+  const auto& mass = world.masses();
   const auto& group = world.particle_groups();
   const auto& groups = world.groups();
   double unbalanced_sum = 0.0;
   int64_t free_count = 0;
   for (int i = 0; i < std::min(particles, world.num_particles()); ++i) {
     if (!world.active(i) || (groups[group[i]].fix & (kFixX | kFixY)) == (kFixX | kFixY)) continue;
-    unbalanced_sum += norm(force[i]);
+    unbalanced_sum += norm(force[i] + mass[i] * gravity);
     ++free_count;
   }
   if (contact_count == 0 || contact_sum <= 0.0 || free_count == 0) return 0.0;

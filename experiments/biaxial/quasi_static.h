@@ -12,6 +12,8 @@
 //       rho: grain density [kg/m^3], p: mean stress [Pa]. I < 1e-3 is quasi-static.
 #pragma once
 
+#include "solver/vec2.h"
+
 namespace demcal {
 class World;
 }
@@ -23,6 +25,9 @@ double unbalanced_force_ratio(const World& world);
 /// The same with only the particles of id < `particles` as the free particles (the others,
 /// e.g. a membrane's discs, carry external forces that their contact forces balance).
 double unbalanced_force_ratio(const World& world, int particles);
+/// The same with gravity [m/s^2] in the resultant: F_i = contact force + m_i g (a heap at rest
+/// under its weight has R -> 0; without g its contact forces balance the weight, not zero).
+double unbalanced_force_ratio(const World& world, int particles, const Vec2& gravity);
 
 /// Kinetic energy over elastic energy (normal, shear and bond springs) [-]; 0 when both are 0.
 double kinetic_energy_ratio(const World& world);

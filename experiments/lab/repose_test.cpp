@@ -1,5 +1,7 @@
 #include "experiments/lab/repose_test.h"
 
+#include "experiments/biaxial/quasi_static.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -195,25 +197,7 @@ double weight_stress(const DemMaterial& m, double packing, double gravity, doubl
 }
 
 double gravity_unbalanced_force_ratio(const World& world, const Vec2& gravity) {
-  double contact_sum = 0.0;
-  int64_t contact_count = 0;
-  for (const ContactView& c : world.contacts()) {
-    contact_sum += norm(c.force_on_i);
-    ++contact_count;
-  }
-  const auto& force = world.contact_forces();
-  const auto& mass = world.masses();
-  const auto& group = world.particle_groups();
-  const auto& groups = world.groups();
-  double unbalanced_sum = 0.0;
-  int64_t free_count = 0;
-  for (int i = 0; i < world.num_particles(); ++i) {
-    if (!world.active(i) || (groups[group[i]].fix & (kFixX | kFixY)) == (kFixX | kFixY)) continue;
-    unbalanced_sum += norm(force[i] + mass[i] * gravity);
-    ++free_count;
-  }
-  if (contact_count == 0 || !(contact_sum > 0.0) || free_count == 0) return 0.0;
-  return (unbalanced_sum / static_cast<double>(free_count)) / (contact_sum / static_cast<double>(contact_count));
+  return biaxial::unbalanced_force_ratio(world, world.num_particles(), gravity);
 }
 
 double rest_ratio(const World& world, double gravity) {
