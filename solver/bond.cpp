@@ -54,6 +54,7 @@ Bond make_bond(int32_t i, int32_t j, double r_i, double r_j, double distance,
   b.max_tension = p.tensile_strength * area;
   b.max_shear = p.shear_strength * area;
   b.coulomb = p.shear_criterion == BondShearCriterion::kCoulomb;
+  b.add_contact_shear = p.shear_spring == BondShearSpring::kBondAndContact;
   return b;
 }
 

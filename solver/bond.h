@@ -26,6 +26,14 @@ enum class BondShearCriterion {
   kCoulomb,   ///< |F_s| >= C A + mu max(F_n, 0)
 };
 
+/// Shear spring of an intact contact bond.
+enum class BondShearSpring {
+  kBond,            ///< K_s alone: the bond replaces the contact's tangential spring (default)
+  kBondAndContact,  ///< K_s + k_t: the bond's and the contact law's springs in parallel while the
+                    ///< pair is in compression (k_t of the contact law at the current overlap;
+                    ///< the bond's alone in tension)
+};
+
 enum class BondModel {
   kContact,   ///< the paper's contact bond (this file)
   kParallel,  ///< Potyondy & Cundall's parallel bond (solver/contact/parallel_bond.h)
@@ -41,6 +49,7 @@ struct BondParameters {
   double shear_strength = 0.0;    ///< C [Pa], >= 0 (0: the bond breaks at its first step)
   BondLength length = BondLength::kSumOfRadii;
   BondShearCriterion shear_criterion = BondShearCriterion::kStrength;
+  BondShearSpring shear_spring = BondShearSpring::kBond;
 
   BondModel model = BondModel::kContact;
   // Parallel bond (PFC linearpbond): cement radius R = radius_multiplier r_min, section
@@ -67,6 +76,7 @@ struct Bond {
   double max_tension = 0.0;     ///< T A [N]
   double max_shear = 0.0;       ///< C A [N]
   bool coulomb = false;         ///< shear limit C A + mu max(F_n, 0) instead of C A
+  bool add_contact_shear = false;  ///< shear stiffness K_s + k_t (BondShearSpring::kBondAndContact)
   bool intact = true;
 };
 

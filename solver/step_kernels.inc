@@ -112,7 +112,7 @@ void World::compute_pair_forces() {
         if constexpr (kContactBonds) {
           if (b >= 0) {
             Bond& bd = bonds[b];
-            const contact::BondStep st = contact::contact_bond_step(bd, d, vt, dt, pmu[p], fn, fs);
+            const contact::BondStep st = contact::contact_bond_step(bd, d, vt, dt, pmu[p], kshear, fn, fs);
             if (st.intact) {
               as_contact = false;
             } else {

@@ -352,7 +352,8 @@ TEST_CASE("bond keys of the other bond model, and bad parallel-bond numbers, are
   // 14 cohesion, 15 friction_angle_deg; an added key is on line 16.
   const std::string last = "friction_angle_deg = 30.0\n";
   for (const char* key : {"youngs_modulus = 2.0e8", "shear_modulus = 2.0e8", "shear_strength = 2.0e7",
-                          "length = \"sum_of_radii\"", "shear_criterion = \"coulomb\""}) {
+                          "length = \"sum_of_radii\"", "shear_criterion = \"coulomb\"",
+                          "shear_spring = \"bond\""}) {
     const std::string k(key);
     check_error(replaced(parallel, last, last + k + "\n"), "bonds." + k.substr(0, k.find(' ')), 16);
     CHECK(std::string(error_of(replaced(parallel, last, last + k + "\n")).what()).find("contact bond") !=
@@ -381,6 +382,20 @@ TEST_CASE("bond keys of the other bond model, and bad parallel-bond numbers, are
   check_error(replaced(parallel, "model = \"parallel\"", "model = \"beam\""), "bonds.model", 10);
   check_error(replaced(kBase, "mass_model = \"sphere\"", "mass_model = \"cylinder\""),
               "particles.mass_model", 15);
+}
+
+TEST_CASE("the contact bond's shear spring: bond (default, not written) or bond_and_contact", "[material]") {
+  const std::string strength = "shear_strength = 2.0e7\n";  // line 13 of kBase
+  const DemMaterial plain = parse_material(kBase, kFile);
+  CHECK(plain.bond.shear_spring == demcal::BondShearSpring::kBond);
+  CHECK(written(plain).find("shear_spring") == std::string::npos);
+  const std::string both = replaced(kBase, strength, strength + "shear_spring = \"bond_and_contact\"\n");
+  const DemMaterial m = parse_material(both, kFile);
+  CHECK(m.bond.shear_spring == demcal::BondShearSpring::kBondAndContact);
+  CHECK(m.bond_parameters(90.0).shear_spring == demcal::BondShearSpring::kBondAndContact);
+  CHECK(written(m).find("shear_spring = \"bond_and_contact\"") != std::string::npos);
+  CHECK(parse_material(written(m), kFile) == m);
+  check_error(replaced(kBase, strength, strength + "shear_spring = \"contact\"\n"), "bonds.shear_spring", 14);
 }
 
 TEST_CASE("scene files take the new material, mass and bond keys", "[material][scene]") {

@@ -278,4 +278,36 @@ TEST_CASE("Bond shear criteria: C A and the Coulomb option C A + mu F_n", "[phys
   }
 }
 
+TEST_CASE("Bond shear spring in parallel with the contact's: K_s + k_t in compression, K_s apart",
+          "[physics]") {
+  // The pair of the test above (overlap 5 m, the mover spinning at 1e-3 rad/s): with
+  // shear_spring = bond_and_contact the shear force grows by (K_s + k_t) omega a dt per step,
+  // k_t the Hertz-Mindlin tangential stiffness at that overlap (k_t = 1.1e11 N/m, 4.5 K_s for
+  // these radii); the default rule grows by K_s omega a dt alone. Stretched (a gap of 1 m), the
+  // contact's k_t is 0 and both rules give K_s.
+  const double omega = 1e-3;
+  const double r_tilde = hertz::brief_radius(kRa, kRb);
+  for (double overlap : {5.0, -1.0}) {
+    for (BondShearSpring spring : {BondShearSpring::kBond, BondShearSpring::kBondAndContact}) {
+      const bool both = spring == BondShearSpring::kBondAndContact;
+      DYNAMIC_SECTION("overlap " << overlap << (both ? " bond_and_contact" : " bond")) {
+        World w = make_pair(kL - overlap, {}, omega);
+        BondRule rule;
+        rule.parameters = paper_bond();
+        rule.parameters.shear_spring = spring;
+        rule.gap_tolerance = 2.0;
+        REQUIRE(w.create_bonds(rule) == 1);
+        const Bond bond = w.bonds()[0];
+        REQUIRE(bond.add_contact_shear == both);
+        const double k_t = overlap > 0.0 ? hertz::shear_constant(2.9e9, 0.2) * std::sqrt(r_tilde * overlap) : 0.0;
+        const double lever = kRb - 0.5 * overlap;  // a = r_b - U_n / 2, U_n < 0 apart
+        const double increment = (bond.shear_stiffness + (both ? k_t : 0.0)) * omega * lever * kDt;
+        for (int k = 0; k < 20; ++k) step_ok(w);
+        REQUIRE(w.bond_breaks().empty());
+        CHECK(force_on_mover(w).y == Approx(20.0 * increment).epsilon(1e-9));
+      }
+    }
+  }
+}
+
 }  // namespace demcal

@@ -103,7 +103,7 @@ void read_bonds(TableReader t, DemMaterial& m) {
   const std::string model = t.choice_or("model", "contact", {"contact", "parallel", "none"});
   if (model == "none") {
     reject_keys(t, {"youngs_modulus", "shear_modulus", "tensile_strength", "shear_strength", "length",
-                    "shear_criterion", "radius_multiplier", "normal_stiffness", "shear_stiffness",
+                    "shear_criterion", "shear_spring", "radius_multiplier", "normal_stiffness", "shear_stiffness",
                     "cohesion", "friction_angle_deg", "thickness", "gap_tolerance"},
                 "is a bond key; model = \"none\" (an unbonded granular material) takes no other key");
     m.bonded = false;
@@ -129,9 +129,13 @@ void read_bonds(TableReader t, DemMaterial& m) {
                                 "strength"
                             ? BondShearCriterion::kStrength
                             : BondShearCriterion::kCoulomb;
+    b.shear_spring = t.choice_or("shear_spring", "bond", {"bond", "bond_and_contact"}) == "bond"
+                         ? BondShearSpring::kBond
+                         : BondShearSpring::kBondAndContact;
   } else {
     b.model = BondModel::kParallel;
-    reject_keys(t, {"youngs_modulus", "shear_modulus", "shear_strength", "length", "shear_criterion"},
+    reject_keys(t, {"youngs_modulus", "shear_modulus", "shear_strength", "length", "shear_criterion",
+                    "shear_spring"},
                 "is a key of the contact bond; the parallel bond takes radius_multiplier, "
                 "normal_stiffness, shear_stiffness [Pa/m], tensile_strength, cohesion [Pa], "
                 "friction_angle_deg [deg] and thickness [m]");
@@ -344,6 +348,10 @@ void write_material(const DemMaterial& m, std::ostream& out, const std::string& 
     line("shear_criterion",
          quoted(b.shear_criterion == BondShearCriterion::kStrength ? "strength" : "coulomb"),
          "\"strength\" (C A) or \"coulomb\" (C A + mu F_n)");
+    // Written only when not the default, so that the material files of existing runs stay
+    // byte for byte what they were.
+    if (b.shear_spring == BondShearSpring::kBondAndContact)
+      line("shear_spring", quoted("bond_and_contact"), "K_s + k_t of the contact law in compression");
   } else {
     out << "\n[bonds]  # parallel bonds, created after preparation (solver/bond.h, docs/materials.md)\n";
     line("model", quoted("parallel"), "cement of radius R = lambda r_min beside the contact");
