@@ -75,6 +75,10 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--membrane-stiffness", a.membrane_stiffness,
                   "Membrane chain springs k_c / (sigma_3 t) [-] (default 20; experiments/biaxial/membrane.h)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--membrane-ends", a.membrane_ends,
+                  "Membrane end discs during the loading: clamped to the platens (default) or free in x\n"
+                  "(before issue 11's fix; the specimen can then drift off the platens after a shear band)")
+      ->check(CLI::IsMember({"clamped", "free"}));
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bond-after-confinement", a.bond_after_confinement,
@@ -116,6 +120,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   if (!std::isnan(a.dt)) o.test.dt = a.dt;
   if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
   if (!std::isnan(a.membrane_stiffness)) o.test.membrane.stiffness_factor = a.membrane_stiffness;
+  o.test.membrane.clamp_ends = a.membrane_ends == "clamped";
   o.test.boundary = a.boundary == "membrane" ? biaxial::BiaxialOptions::Boundary::kMembrane
                                              : biaxial::BiaxialOptions::Boundary::kRigid;
   if (!std::isnan(a.strain_rate)) o.test.strain_rate = a.strain_rate;

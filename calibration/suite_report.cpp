@@ -81,7 +81,7 @@ ojson test_json(const SuiteTest& t) {
 ojson options_json(const BiaxialSuiteOptions& o) {
   const biaxial::SpecimenOptions& s = o.specimen;
   const biaxial::BiaxialOptions& t = o.test;
-  return ojson{{"specimen",
+  ojson j{{"specimen",
                 {{"width_m", s.width},
                  {"height_m", s.height},
                  {"compaction_stress_Pa", s.compaction_stress},
@@ -99,6 +99,13 @@ ojson options_json(const BiaxialSuiteOptions& o) {
                  {"servo_tolerance", t.servo_tolerance},
                  {"threads", t.threads}}},
                {"jobs", o.jobs}};
+  // The membrane's options only with the membrane, so that a rigid test's summary keeps its keys.
+  if (t.boundary == biaxial::BiaxialOptions::Boundary::kMembrane)
+    j["test"]["membrane"] = ojson{{"stiffness_factor", t.membrane.stiffness_factor},
+                                  {"radius_factor", t.membrane.radius_factor},
+                                  {"spacing_factor", t.membrane.spacing_factor},
+                                  {"ends", t.membrane.clamp_ends ? "clamped" : "free"}};
+  return j;
 }
 
 ojson units_json() {

@@ -816,6 +816,14 @@ void World::set_external_force(int id, const Vec2& force) {
   external_force_[index_of_[id]] = force;
 }
 
+void World::set_group_fix(int group, uint8_t fix) {
+  if (group < 0 || group >= static_cast<int>(groups_.size()))
+    throw std::out_of_range("set_group_fix: no group " + std::to_string(group));
+  groups_[group].fix = fix;
+  for (std::size_t k = 0; k < fix_.size(); ++k)
+    if (group_[k] == group) fix_[k] = fix;
+}
+
 void World::clear_external_forces() {
   std::fill(external_force_.begin(), external_force_.end(), Vec2{});
 }

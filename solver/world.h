@@ -210,6 +210,12 @@ class World {
   /// Sets every external force to zero (the cost stays until the world ends).
   void clear_external_forces();
 
+  /// Changes the fixed components of a group from the next step on (e.g. a membrane's end
+  /// discs clamped to the platens once the confinement is done): Group::fix and every member's
+  /// flags. A newly fixed component moves at the group's velocity. Like the group's velocity,
+  /// not part of a checkpoint. Throws std::out_of_range for a group that does not exist.
+  void set_group_fix(int group, uint8_t fix);
+
   std::vector<Group>& groups() { return groups_; }
   const std::vector<Group>& groups() const { return groups_; }
   int find_group(const std::string& name) const;

@@ -227,3 +227,35 @@ TEST_CASE("a membrane stiffer than the time step allows is reported, not run", "
   CHECK(r.summary.termination == BiaxialSummary::kUnstable);
   CHECK(r.summary.message.find("membrane") != std::string::npos);
 }
+
+TEST_CASE("clamped membrane ends hold a sheared specimen on the platens; free ends let it drift off",
+          "[biaxial][membrane][slow]") {
+  // The case that ended "membrane leaked" in the sand study (reports/sand/README.md): the
+  // paper-size specimen (1 cm x 2 cm) compacted to 300 Pa, seed 1, sheared at 300 Pa. With
+  // free ends the whole specimen slid sideways along the frictionless platens after its shear
+  // band formed (1.9 cm by 8.7 % strain) until it passed a platen's end; clamped to the
+  // platens from the start of the loading (the default) it stays and converges.
+  SpecimenOptions so;
+  so.width = 0.01;
+  so.height = 0.02;
+  so.compaction_stress = 300.0;
+  so.dt = 0.0;
+  so.dt_safety = 0.4;
+  so.seed = 1;
+  const Specimen s = build_specimen(sand(), so);
+  REQUIRE(s.ok());
+  BiaxialOptions o = sand_test(300.0);
+  o.strain_rate = 0.05;
+  o.max_axial_strain = 0.1;
+  REQUIRE(o.membrane.clamp_ends);
+  const BiaxialResult clamped = run_biaxial_test(sand(), s, o);
+  INFO(clamped.summary.message);
+  CHECK(clamped.ok());
+  CHECK(clamped.final_axial_strain >= 0.0999);
+  CHECK(clamped.worst_servo_deviation < 0.02);
+  o.membrane.clamp_ends = false;
+  const BiaxialResult free_ends = run_biaxial_test(sand(), s, o);
+  INFO(free_ends.summary.message);
+  CHECK(free_ends.summary.termination == BiaxialSummary::kUnstable);
+  CHECK(free_ends.summary.message.find("membrane leaked") != std::string::npos);
+}

@@ -430,6 +430,11 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       if (membrane_boundary) membrane.follow_platens(world, 0.0, 0.0);
     }
     if (o.bond_after_confinement) bond_and_set_friction();
+    // The membrane's ends sealed to the platens for the loading (membrane.h).
+    if (membrane_boundary && o.membrane.clamp_ends) {
+      membrane.clamp_ends(world);
+      membrane_step = -1;  // the measure of this step changes with the clamp
+    }
     sum.confinement_time_s = seconds_since(t_conf);
 
     // 4. Loading.

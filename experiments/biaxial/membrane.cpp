@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "solver/group.h"
 #include "solver/world.h"
 
 namespace demcal::biaxial {
@@ -67,8 +68,20 @@ void Membrane::apply(World& world, double pressure, double thickness) const {
     // Inward normal of a chord d (bottom to top): left side (d.y, -d.x), right (-d.y, d.x).
     const double turn = side == 0 ? 1.0 : -1.0;
     auto inward = [&](const Vec2& d) { return Vec2{turn * d.y, -turn * d.x}; };
-    const Vec2 chord = pos[c.back()] - pos[c.front()];
-    const double rest = std::sqrt(dot(chord, chord)) / (n - 1);
+    // Rest length: the chord over the links (free ends), or with clamped ends the chain's own
+    // length over the links: the chain bulges between fixed ends, and springs at the chord's
+    // rest length would add a membrane tension, a confinement of their own at the clamps.
+    double length = 0.0;
+    if (clamped_) {
+      for (int i = 1; i < n; ++i) {
+        const Vec2 d = pos[c[i]] - pos[c[i - 1]];
+        length += std::sqrt(dot(d, d));
+      }
+    } else {
+      const Vec2 chord = pos[c.back()] - pos[c.front()];
+      length = std::sqrt(dot(chord, chord));
+    }
+    const double rest = length / (n - 1);
     for (int i = 0; i < n; ++i) {
       const Vec2 before = pos[c[std::max(i - 1, 0)]];
       const Vec2 after = pos[c[std::min(i + 1, n - 1)]];
@@ -104,15 +117,32 @@ void Membrane::follow_platens(World& world, double bottom_velocity, double top_v
   world.groups()[group_top_].velocity = Vec2{0.0, top_velocity};
 }
 
+void Membrane::clamp_ends(World& world) {
+  world.set_group_fix(group_bottom_, kFixX | kFixY);
+  world.set_group_fix(group_top_, kFixX | kFixY);
+  world.groups()[group_bottom_].velocity.x = 0.0;
+  world.groups()[group_top_].velocity.x = 0.0;
+  clamped_ = true;
+}
+
 Membrane::Measure Membrane::measure(const World& world, double platen_gap, double thickness) const {
   const std::vector<Vec2>& pos = world.positions();
   const std::vector<Vec2>& force = world.contact_forces();
   Measure m;
   for (int side = 0; side < 2; ++side) {
+    const std::vector<int>& c = chain_[side];
+    const int n = static_cast<int>(c.size());
     double fx = 0.0;
-    for (int id : chain_[side]) fx += force[id].x;
+    double height = platen_gap;
+    if (!clamped_) {
+      for (int id : c) fx += force[id].x;
+    } else {
+      // Inner discs 1 .. n-2; their pressure's x-resultant is p t sum (y_{i+1} - y_{i-1}) / 2.
+      for (int i = 1; i + 1 < n; ++i) fx += force[c[i]].x;
+      height = 0.5 * (pos[c[n - 1]].y + pos[c[n - 2]].y - pos[c[1]].y - pos[c[0]].y);
+    }
     // The specimen pushes the left chain towards -x, the right one towards +x.
-    m.sigma[side] = (side == 0 ? -fx : fx) / (platen_gap * thickness);
+    m.sigma[side] = (side == 0 ? -fx : fx) / (height * thickness);
   }
   // Shoelace over left chain bottom to top, then right chain top to bottom.
   double twice_area = 0.0;

@@ -25,7 +25,9 @@
 //     between its end discs) over its number of links: the springs keep the discs evenly
 //     spaced along the chain (a disc pushed along the chain by a contact of angle theta
 //     stretches its links by about tan(theta) / stiffness_factor, 5 % at the default 20), and
-//     the chain shortens with the specimen without compression (an axially soft membrane:
+//     the chain shortens with the specimen without compression (with clamped ends, below, the
+//     rest length is the chain's own length over its links instead: the springs then only keep
+//     the spacing even and carry no net tension between the clamps) (an axially soft membrane:
 //     a chain of fixed rest length would carry 4 p t s at 20 % axial strain and buckle). Only
 //     the bulge stretches the chain: a bulge of 1 % extra length gives a tension of
 //     0.01 stiffness_factor p t s, a confinement of its own of that times the curvature
@@ -33,10 +35,20 @@
 //   The membrane discs touch the specimen with the walls' contact (friction wall_friction,
 //   default 0: a lubricated membrane), each weighs what the smallest specimen disc weighs (a
 //   light membrane: its inertia does not lag the specimen), has the specimen's damping, and two
-//   end discs are fixed in y to the platens (they move with them) and free in x.
+//   end discs are fixed in y to the platens (they move with them) and free in x during the
+//   confinement. From the start of the loading they are clamped to the platens (fixed in x as
+//   well, clamp_ends, the default), as a laboratory membrane is sealed to its platens. Free
+//   ends let the whole specimen slide sideways along the frictionless platens once a shear band
+//   has formed: nothing holds it in x (the pressures of the two chains cancel exactly), local
+//   damping does not stop a force-free drift, and in 2 of 30 sand tests at 300 Pa the specimen
+//   drifted by twice its width until it slid off a platen's end (reports/sand/README.md).
 // Measurements:
 //   sigma_side = the x-resultant of the contact forces on a side's discs (the specimen's push;
-//     chain springs are internal, the frictionless platens push only in y) / (H t);
+//     chain springs are internal, the frictionless platens push only in y) / (H t); with
+//     clamped ends the end discs carry the clamp's reaction as well, so the sum runs over the
+//     inner discs only and is divided by their share h t of the pressure's x-resultant (h = the
+//     sum of their half chords' heights, about H - 2 r_m - one spacing): the equilibrium of the
+//     free part of the membrane;
 //   mean width W = A_c / (y_top end - y_bottom end) - 2 r_m: the area A_c enclosed by the two
 //     chains of centres (shoelace), divided by their height, less the membrane's thickness;
 //     the specimen's area is W H. A rigid test measures the same quantities on its walls.
@@ -70,6 +82,9 @@ struct MembraneOptions {
   double radius_factor = 1.0;     ///< r_m / largest specimen radius [-], > 0
   double spacing_factor = 1.0;    ///< initial centre spacing / r_m [-], in (0, 2]
   double stiffness_factor = 20.0;  ///< chain spring k_c / (p t) [-], >= 0
+  /// End discs fixed to the platens in x from the start of the loading (see above); false:
+  /// free in x throughout (the behaviour before clamping existed, --membrane-ends free).
+  bool clamp_ends = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -93,6 +108,10 @@ class Membrane {
   double spring_critical_time_step(const World& world, double pressure, double thickness) const;
   /// Makes the end discs follow the platens in y [m/s].
   void follow_platens(World& world, double bottom_velocity, double top_velocity) const;
+  /// Fixes the end discs in x where they are (World::set_group_fix); measure() then sums the
+  /// inner discs only (see the file comment).
+  void clamp_ends(World& world);
+  bool clamped() const { return clamped_; }
 
   struct Measure {
     std::array<double, 2> sigma{};  ///< by kLeft, kRight: compression positive [Pa]
@@ -118,6 +137,7 @@ class Membrane {
   double radius_ = 0.0;                    // r_m [m]
   double stiffness_factor_ = 0.0;
   int group_bottom_ = 0, group_top_ = 0;
+  bool clamped_ = false;
 };
 
 }  // namespace demcal::biaxial
