@@ -3,6 +3,7 @@
 # (suite_report.h); parameter spaces (parameter_space.h), targets (targets.h); later objectives and the NLopt/Ceres drivers.
 add_library(demcal_calibration STATIC
   batch_runner.cpp
+  biaxial_lab_test.cpp
   biaxial_suite.cpp
   campaign.cpp
   campaign_config.cpp

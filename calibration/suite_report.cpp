@@ -17,12 +17,6 @@ using ojson = nlohmann::ordered_json;
 
 using scene::json_number;
 
-std::string pressure_label(double pa) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", pa * 1e-6);
-  return buf;
-}
-
 ojson spread_json(const SeedSpread& s) {
   return ojson{{"count", s.count},         {"mean", json_number(s.mean)}, {"std_dev", json_number(s.std_dev)},
                {"std_error", json_number(s.std_error)}, {"min", json_number(s.min)}, {"max", json_number(s.max)}};
@@ -176,8 +170,14 @@ void append_envelope_line(std::ostringstream& out, const char* label, const Mohr
 }  // namespace
 
 std::string suite_curve_path(const SuiteTest& test) {
-  return "curves/seed" + std::to_string(test.seed) + "_" + pressure_label(test.confining_pressure) +
-         "MPa.csv";
+  return "curves/seed" + std::to_string(test.seed) + "_" + biaxial_pressure_label(test.confining_pressure) +
+         ".csv";
+}
+
+std::string biaxial_pressure_label(double pressure) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%gMPa", pressure * 1e-6);
+  return buf;
 }
 
 ojson suite_options_json(const BiaxialSuiteOptions& o) { return options_json(o); }

@@ -45,6 +45,11 @@ namespace demcal::calibration {
 /// The relative path of a test's curve in the output folder: curves/seed<S>_<P>MPa.csv.
 std::string suite_curve_path(const SuiteTest& test);
 
+/// The label of a confining pressure [Pa] in names: its value in MPa as printf "%g" followed
+/// by "MPa" (10e6 -> "10MPa", 5e4 -> "0.05MPa"): the curve files above and the property
+/// names of the biaxial lab test (biaxial_lab_test.h).
+std::string biaxial_pressure_label(double pressure);
+
 /// The suite's options as summary.json's "options" object.
 nlohmann::ordered_json suite_options_json(const BiaxialSuiteOptions& options);
 nlohmann::ordered_json suite_summary_json(const BiaxialSuiteResult& result,

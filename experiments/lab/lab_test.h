@@ -9,7 +9,8 @@
 //   "brazilian"  indirect tension of a disc      experiments/lab/brazilian_test.h
 //   "repose"     angle of repose of a granular   experiments/lab/repose_test.h
 //                material (a collapsing block)
-//   (the biaxial test: to join)
+//   "biaxial"    a specimen at every confining   calibration/biaxial_lab_test.h
+//                pressure and its envelope      (in calibration/: the envelope fit is there)
 // Shared pieces: the World of a lab test and its tables (lab_world.h), the two loading
 // platens and the relaxation between them (platens.h), the curve analysis (curve_fit.h).
 // docs/lab-tests.md describes the procedures, every option and every output.
