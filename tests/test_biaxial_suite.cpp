@@ -28,20 +28,7 @@ using demcal::testing::paper_material;
 
 namespace {
 
-// 1 km x 2 km specimens (about 100 particles), fast loading to 6 % strain: seconds, not a
-// measurement of the material.
-BiaxialSuiteOptions tiny_suite() {
-  BiaxialSuiteOptions o;
-  o.confining_pressures = {10e6, 40e6};
-  o.seeds = {1, 2};
-  o.specimen.width = 1000.0;
-  o.specimen.height = 2000.0;
-  o.test.strain_rate = 1e-4;
-  o.test.max_axial_strain = 0.06;
-  o.test.threads = 1;
-  o.jobs = 2;
-  return o;
-}
+BiaxialSuiteOptions tiny_suite() { return demcal::testing::tiny_suite_options(); }
 
 const BiaxialSuiteResult& tiny_result() {
   static const BiaxialSuiteResult r = run_biaxial_suite(paper_material(), tiny_suite());

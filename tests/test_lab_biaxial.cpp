@@ -14,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "lab_support.h"
 #include "biaxial_support.h"
 #include "calibration/biaxial_lab_test.h"
 #include "calibration/biaxial_suite.h"
@@ -40,18 +41,7 @@ using Termination = demcal::biaxial::BiaxialSummary::Termination;
 namespace {
 
 // As tiny_suite() of tests/test_biaxial_suite.cpp.
-BiaxialSuiteOptions tiny_options() {
-  BiaxialSuiteOptions o;
-  o.confining_pressures = {10e6, 40e6};
-  o.seeds = {1, 2};
-  o.specimen.width = 1000.0;
-  o.specimen.height = 2000.0;
-  o.test.strain_rate = 1e-4;
-  o.test.max_axial_strain = 0.06;
-  o.test.threads = 1;
-  o.jobs = 2;
-  return o;
-}
+BiaxialSuiteOptions tiny_options() { return demcal::testing::tiny_suite_options(); }
 
 const BiaxialSuiteResult& tiny_suite_result() {
   static const BiaxialSuiteResult r = run_biaxial_suite(paper_material(), tiny_options());
@@ -66,17 +56,8 @@ const LabSeedsResult& tiny_lab_result() {
 
 // Every number of an ok result is finite; every result that is not ok says why.
 void check_sane(const LabResult& r) {
-  INFO(demcal::lab::to_string(r.status) << ": " << r.message);
   CHECK(r.test == "biaxial");
-  for (const auto& [name, p] : r.properties) {
-    INFO(name);
-    if (r.ok()) CHECK(std::isfinite(p.value));
-    CHECK_FALSE(p.unit.empty());
-  }
-  for (const auto& row : r.curve.rows)
-    for (double v : row) CHECK(std::isfinite(v));
-  if (!r.ok()) CHECK_FALSE(r.message.empty());
-  CHECK(r.seconds >= 0.0);
+  demcal::testing::check_lab_result_sane(r);
 }
 
 // A suite result of one seed (7) made by hand: tests at 10, 20 and 40 MPa on the envelope

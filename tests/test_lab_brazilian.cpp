@@ -15,6 +15,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "lab_support.h"
 #include "biaxial_support.h"
 #include "experiments/lab/brazilian_test.h"
 #include "experiments/lab/lab_test.h"
@@ -35,16 +36,7 @@ BrazilianOptions small_disc() {
   return o;
 }
 
-void check_sane(const LabResult& r) {
-  INFO(demcal::lab::to_string(r.status) << ": " << r.message);
-  for (const auto& [name, p] : r.properties) {
-    INFO(name);
-    if (r.ok()) CHECK(std::isfinite(p.value));
-  }
-  for (const auto& row : r.curve.rows)
-    for (double v : row) CHECK(std::isfinite(v));
-  if (!r.ok()) CHECK_FALSE(r.message.empty());
-}
+void check_sane(const LabResult& r) { demcal::testing::check_lab_result_sane(r); }
 
 const LabResult& default_disc() {
   static const LabResult r = run_brazilian_test(paper_material(), BrazilianOptions{}, 1);

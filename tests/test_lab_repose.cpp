@@ -23,6 +23,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "lab_support.h"
 #include "apps/lab_command.h"
 #include "experiments/lab/lab_test.h"
 #include "experiments/lab/repose_test.h"
@@ -72,18 +73,7 @@ ReposeOptions small_block(double friction) {
   return o;
 }
 
-void check_sane(const LabResult& r) {
-  INFO(demcal::lab::to_string(r.status) << ": " << r.message);
-  for (const auto& [name, p] : r.properties) {
-    INFO(name);
-    if (r.ok()) CHECK(std::isfinite(p.value));
-    CHECK_FALSE(p.unit.empty());
-  }
-  for (const auto& row : r.curve.rows)
-    for (double v : row) CHECK(std::isfinite(v));
-  if (!r.ok()) CHECK_FALSE(r.message.empty());
-  CHECK(r.seconds >= 0.0);
-}
+void check_sane(const LabResult& r) { demcal::testing::check_lab_result_sane(r); }
 
 // The small block at friction 0.3 and 0.1, seed 1, one thread (shared by several cases).
 const LabResult& result_at(double friction) {

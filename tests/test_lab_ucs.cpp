@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "lab_support.h"
 #include "biaxial_support.h"
 #include "experiments/lab/curve_fit.h"
 #include "experiments/lab/lab_test.h"
@@ -47,18 +48,7 @@ UcsOptions small_ucs() {
 }
 
 // Every number of an ok result is finite; every result has a status message when not ok.
-void check_sane(const LabResult& r) {
-  INFO(demcal::lab::to_string(r.status) << ": " << r.message);
-  for (const auto& [name, p] : r.properties) {
-    INFO(name);
-    if (r.ok()) CHECK(std::isfinite(p.value));
-    CHECK_FALSE(p.unit.empty());
-  }
-  for (const auto& row : r.curve.rows)
-    for (double v : row) CHECK(std::isfinite(v));
-  if (!r.ok()) CHECK_FALSE(r.message.empty());
-  CHECK(r.seconds >= 0.0);
-}
+void check_sane(const LabResult& r) { demcal::testing::check_lab_result_sane(r); }
 
 const LabResult& small_result() {
   static const LabResult r = run_ucs_test(paper_material(), small_ucs(), 1);
