@@ -179,7 +179,7 @@ CLI::App* add_brazilian_command(CLI::App& app, BrazilianArguments& a) {
       "brazilian", "Brazilian (indirect tension) test of a disc of a DEM rock material: tensile strength, "
                    "fracture pattern over specimen seeds");
   add_common_options(cmd, a);
-  cmd->add_option("--loading-rate", a.loading_rate, "Platen closing speed / diameter [1/s] (default 2e-5)")
+  cmd->add_option("--loading-rate", a.loading_rate, "Platen closing speed / diameter [1/s] (default 8e-5)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--diameter", a.diameter, "Disc diameter [m] (default 4000)")->check(CLI::PositiveNumber);
   cmd->add_option("--ucs", a.ucs_summary,
@@ -283,6 +283,14 @@ CLI::App* add_repose_command(CLI::App& app, ReposeArguments& a) {
   cmd->add_option("--max-time", a.max_time, "Collapse time after which a heap not at rest ends the test [s] "
                                             "(default 10)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-safety", a.dt_safety, "Time step / critical time step [-] when --dt is not given "
+                                              "(default 0.4)")
+      ->check(CLI::Range(1e-3, 1.0));
+  cmd->add_option("--rest-energy-ratio", a.rest_energy_ratio,
+                  "Kinetic energy / (M g d) below which the heap is at rest [-] (default 1e-6)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rest-window", a.rest_window, "Time the heap must stay at rest [s] (default 0.05)")
+      ->check(CLI::PositiveNumber);
   add_output_flags(cmd, a);
   cmd->footer("Procedure, options and outputs: docs/lab-tests.md (angle of repose). Material format: "
               "docs/materials.md.\nExit codes: 0 every seed finished, 2 a bad material file or command line, "
@@ -304,6 +312,9 @@ int run_repose_command(const ReposeArguments& a, std::ostream& out, std::ostream
   if (!std::isnan(a.compaction_pa)) o.compaction_stress = a.compaction_pa;
   if (!std::isnan(a.dt)) o.dt = a.dt;
   if (!std::isnan(a.max_time)) o.max_collapse_time = a.max_time;
+  if (!std::isnan(a.dt_safety)) o.dt_safety = a.dt_safety;
+  if (!std::isnan(a.rest_energy_ratio)) o.rest_energy_ratio = a.rest_energy_ratio;
+  if (!std::isnan(a.rest_window)) o.rest_window = a.rest_window;
   std::string problem;
   if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";

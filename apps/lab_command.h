@@ -74,6 +74,9 @@ struct ReposeArguments : LabArguments {
   double gravity = std::nan("");        ///< [m/s^2]
   double compaction_pa = std::nan("");  ///< block compaction stress [Pa]
   double max_time = std::nan("");       ///< collapse time limit [s]
+  double dt_safety = std::nan("");      ///< dt / critical time step [-] (when --dt is not given)
+  double rest_energy_ratio = std::nan("");  ///< K / (M g d) of a heap at rest [-]
+  double rest_window = std::nan("");    ///< time the heap must stay at rest [s]
 };
 
 CLI::App* add_ucs_command(CLI::App& app, UcsArguments& args);

@@ -60,8 +60,10 @@ struct BrazilianOptions {
   /// the seed by the seed run. Default compaction 2 MPa, as the biaxial and UCS specimens.
   biaxial::SpecimenOptions specimen;
   /// Closing speed of the platens / D0 [1/s], > 0 (each platen moves at loading_rate D0 / 2).
-  /// Default 2e-5 /s, the UCS and biaxial rate.
-  double loading_rate = 2.0e-5;
+  /// Default 8e-5 /s: li2022's tensile strength within 0.02 +- 0.06 MPa (0.4 %) of 2e-5 /s
+  /// and 1e-5 /s on the same four specimens, at a quarter of the cost (docs/lab-tests.md,
+  /// speed against error; 2e-5 /s before).
+  double loading_rate = 8.0e-5;
   double max_platen_strain = 0.15;      ///< closing / D0 at which a test without a peak ends [-]
   double post_peak_stop_fraction = 0.5; ///< stop when F < this x F_peak after the peak [-], in (0, 1)
   /// A peak counts only above min_peak_ratio x the seating force (seating.stress x D t) [-], >= 1.

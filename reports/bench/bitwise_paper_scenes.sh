@@ -18,7 +18,7 @@ run() { # name, args...
 mkdir -p "$OUT/old" "$OUT/new"
 run biaxial biaxial data/materials/li2022.toml --pressures 10,80 --max-strain 0.03 --no-figures --jobs 2
 run ucs ucs data/materials/li2022.toml --seeds 1 --no-figures
-run brazilian brazilian data/materials/li2022.toml --seeds 1 --no-figures
+run brazilian brazilian data/materials/li2022.toml --seeds 1 --loading-rate 2e-5 --no-figures
 run settle run data/scenes/li2022_settle.toml
 run beam run data/scenes/bonded_beam.toml
 run shortening shortening data/shortening/li2022.toml --from ../shared/data/li2022/init5km_xyr.dat --total-shortening 1000
