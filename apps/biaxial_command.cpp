@@ -76,8 +76,9 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
                   "Membrane chain springs k_c / (sigma_3 t) [-] (default 20; experiments/biaxial/membrane.h)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--membrane-ends", a.membrane_ends,
-                  "Membrane end discs during the loading: clamped to the platens (default) or free in x\n"
-                  "(before issue 11's fix; the specimen can then drift off the platens after a shear band)")
+                  "Membrane end discs during the loading: free in x (default; after a shear band the\n"
+                  "specimen can drift along the platens) or clamped to the platens (no drift, sigma_3\n"
+                  "departs from the pressure by 1-3 % at large strain; docs/biaxial.md)")
       ->check(CLI::IsMember({"clamped", "free"}));
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
       ->check(CLI::NonNegativeNumber);

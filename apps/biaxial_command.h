@@ -51,7 +51,7 @@ struct BiaxialArguments {
   int averaging_steps = 0;            ///< window of the peak and servo means [steps]; 0: 100
   std::string boundary = "rigid";
   double membrane_stiffness = std::nan("");  ///< chain springs k_c / (sigma_3 t) [-]; NaN: 20
-  std::string membrane_ends = "clamped";     ///< "clamped" (to the platens during the loading) or "free"
+  std::string membrane_ends = "free";        ///< "free" (in x) or "clamped" (to the platens during the loading)
   int jobs = 0;                       ///< tests run at the same time; 0 = cores / threads
   bool quiet = false;
   bool no_figures = false;

@@ -233,8 +233,8 @@ TEST_CASE("clamped membrane ends hold a sheared specimen on the platens; free en
   // The case that ended "membrane leaked" in the sand study (reports/sand/README.md): the
   // paper-size specimen (1 cm x 2 cm) compacted to 300 Pa, seed 1, sheared at 300 Pa. With
   // free ends the whole specimen slid sideways along the frictionless platens after its shear
-  // band formed (1.9 cm by 8.7 % strain) until it passed a platen's end; clamped to the
-  // platens from the start of the loading (the default) it stays and converges.
+  // band formed (1.9 cm by 8.7 % strain) until it passed a platen's end (free ends, the
+  // default); clamped to the platens from the start of the loading it stays and converges.
   SpecimenOptions so;
   so.width = 0.01;
   so.height = 0.02;
@@ -247,7 +247,8 @@ TEST_CASE("clamped membrane ends hold a sheared specimen on the platens; free en
   BiaxialOptions o = sand_test(300.0);
   o.strain_rate = 0.05;
   o.max_axial_strain = 0.1;
-  REQUIRE(o.membrane.clamp_ends);
+  REQUIRE_FALSE(o.membrane.clamp_ends);
+  o.membrane.clamp_ends = true;
   const BiaxialResult clamped = run_biaxial_test(sand(), s, o);
   INFO(clamped.summary.message);
   CHECK(clamped.ok());

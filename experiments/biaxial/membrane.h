@@ -36,12 +36,16 @@
 //   default 0: a lubricated membrane), each weighs what the smallest specimen disc weighs (a
 //   light membrane: its inertia does not lag the specimen), has the specimen's damping, and two
 //   end discs are fixed in y to the platens (they move with them) and free in x during the
-//   confinement. From the start of the loading they are clamped to the platens (fixed in x as
-//   well, clamp_ends, the default), as a laboratory membrane is sealed to its platens. Free
-//   ends let the whole specimen slide sideways along the frictionless platens once a shear band
-//   has formed: nothing holds it in x (the pressures of the two chains cancel exactly), local
-//   damping does not stop a force-free drift, and in 2 of 30 sand tests at 300 Pa the specimen
-//   drifted by twice its width until it slid off a platen's end (reports/sand/README.md).
+//   confinement, and by default during the loading too. Free ends let the whole specimen slide
+//   sideways along the frictionless platens once a shear band has formed: nothing holds it in x
+//   (the pressures of the two chains cancel exactly), local damping does not stop a force-free
+//   drift, and in 2 of 30 sand tests at 300 Pa the specimen drifted by twice its width until it
+//   slid off a platen's end (the leak check ends such a test `unstable`, it is never silent).
+//   Option clamp_ends fixes the end discs to the platens in x from the start of the loading, as
+//   a laboratory membrane is sealed to its end caps: no drift, but the clamped corners carry
+//   part of the specimen's push through the chain springs, the measured sigma_3 departs from
+//   the pressure by 1-3 % at 10-20 % strain and the sand tests end `servo_failed`
+//   (reports/sand/README.md), so it is not the default.
 // Measurements:
 //   sigma_side = the x-resultant of the contact forces on a side's discs (the specimen's push;
 //     chain springs are internal, the frictionless platens push only in y) / (H t); with
@@ -82,9 +86,9 @@ struct MembraneOptions {
   double radius_factor = 1.0;     ///< r_m / largest specimen radius [-], > 0
   double spacing_factor = 1.0;    ///< initial centre spacing / r_m [-], in (0, 2]
   double stiffness_factor = 20.0;  ///< chain spring k_c / (p t) [-], >= 0
-  /// End discs fixed to the platens in x from the start of the loading (see above); false:
-  /// free in x throughout (the behaviour before clamping existed, --membrane-ends free).
-  bool clamp_ends = true;
+  /// End discs fixed to the platens in x from the start of the loading (see above,
+  /// --membrane-ends clamped); false (default): free in x throughout.
+  bool clamp_ends = false;
   bool IsValid(std::string* error) const;
 };
 

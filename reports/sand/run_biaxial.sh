@@ -12,8 +12,9 @@ trap 'rm -rf "$TMP"' EXIT
 export OMP_WAIT_POLICY=PASSIVE
 SAND=data/materials/li2021_sand.toml
 P=0.00005,0.0001,0.0002,0.0003
-run() { # name material args...
+run() { # name material args...; a run with a summary.json is kept (resumable)
   local name=$1 mat=$2; shift 2
+  if [[ -f "$OUT/$name/summary.json" ]]; then echo "== $name: done before, kept"; return; fi
   echo "== $name"
   "$DEMCAL" biaxial "$mat" --pressures "$P" --out "$OUT/$name" --quiet "$@" || echo "($name: exit $?)"
 }
@@ -23,6 +24,8 @@ variant() { # name sed-expression: a copy of the sand file with one value change
 }
 # The paper's case, three specimens.
 run membrane "$SAND" --boundary membrane --seeds 3
+# The same with the membrane's ends clamped to the platens during the loading (docs/biaxial.md).
+run membrane_clamped "$SAND" --boundary membrane --membrane-ends clamped --seeds 3
 # Boundary: rigid servo walls on the same specimens (seed 1).
 run rigid "$SAND" --boundary rigid
 # Membrane stiffness x 10 (a stiffer membrane adds confinement of its own).
