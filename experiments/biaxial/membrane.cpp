@@ -186,8 +186,11 @@ bool Membrane::contains(const World& world, int specimen_particles, double botto
         char buf[256];
         std::snprintf(buf, sizeof buf,
                       "specimen particle %d at (%.6g, %.6g) m is outside the membrane: the "
-                      "membrane leaked (try a larger radius_factor)",
-                      id, p.x, p.y);
+                      "membrane leaked (%s)",
+                      id, p.x, p.y,
+                      clamped_ ? "try a larger radius_factor"
+                               : "with free ends the specimen can drift sideways along the platens "
+                                 "after a shear band, docs/biaxial.md; try --membrane-ends clamped");
         *message = buf;
       }
       return false;

@@ -67,7 +67,7 @@ def main():
         test, setting = d.name.split('_', 1)
         s = json.loads(f.read_text())
         rows.setdefault(test, {})[setting] = membrane_setting(s) if test.startswith('membrane') else lab_setting(s)
-    for test in ('ucs', 'brazilian', 'membrane', 'membranefree', 'repose'):
+    for test in ('ucs', 'brazilian', 'membrane', 'repose'):
         if test not in rows or 'default' not in rows[test]:
             continue
         settings = rows[test]

@@ -49,9 +49,9 @@ for t in "${tests[@]}"; do
         # shellcheck disable=SC2086
         run "brazilian_${s%%|*}" brazilian "$rock" --seeds 4 --jobs 2 ${s#*|}
       done ;;
-    membrane)  # defaults (the material's [laboratory]): 1 cm x 2 cm, 0.05 /s, dt 0.4 x critical;
-               # membrane ends clamped (membranefree_*: the same settings with the ends free in x,
-               # run before the clamp existed, by the binary of that time)
+    membrane)  # defaults (the material's [laboratory]): 1 cm x 2 cm, 0.05 /s, dt 0.4 x critical,
+               # membrane ends free (membraneclamped_default: the default with --membrane-ends
+               # clamped, run by hand)
       m="--boundary membrane --pressures 0.00005,0.0003 --jobs 2"
       for s in "default|--seeds 2" "r0.0125|--seeds 2 --strain-rate 0.0125" \
                "r0.2|--seeds 2 --strain-rate 0.2" "dt0.2|--seeds 2 --dt 6.6e-6" \
