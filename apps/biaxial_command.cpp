@@ -77,9 +77,9 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--membrane-ends", a.membrane_ends,
                   "Membrane end discs during the loading: free in x (default; after a shear band the\n"
-                  "specimen can drift along the platens) or clamped to the platens (no drift, sigma_3\n"
-                  "departs from the pressure by 1-3 % at large strain; docs/biaxial.md)")
-      ->check(CLI::IsMember({"clamped", "free"}));
+                  "specimen can drift along the platens), anchored (each end pair's mean x held by a\n"
+                  "spring) or clamped to the platens (sigma_3 departs by 1-3 % at large strain; docs/biaxial.md)")
+      ->check(CLI::IsMember({"free", "anchored", "clamped"}));
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bond-after-confinement", a.bond_after_confinement,
@@ -122,6 +122,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
   if (!std::isnan(a.membrane_stiffness)) o.test.membrane.stiffness_factor = a.membrane_stiffness;
   o.test.membrane.clamp_ends = a.membrane_ends == "clamped";
+  o.test.membrane.anchor_ends = a.membrane_ends == "anchored";
   o.test.boundary = a.boundary == "membrane" ? biaxial::BiaxialOptions::Boundary::kMembrane
                                              : biaxial::BiaxialOptions::Boundary::kRigid;
   if (!std::isnan(a.strain_rate)) o.test.strain_rate = a.strain_rate;

@@ -147,6 +147,8 @@ std::map<std::string, Property> describe(const BiaxialSuiteOptions& o) {
     d["test.membrane.stiffness_factor"] = {t.membrane.stiffness_factor, "-", "chain spring k_c / (p t)"};
     d["test.membrane.clamp_ends"] = {t.membrane.clamp_ends ? 1.0 : 0.0, "-",
                                      "1: end discs clamped to the platens during the loading, 0: free in x"};
+    d["test.membrane.anchor_ends"] = {t.membrane.anchor_ends ? 1.0 : 0.0, "-",
+                                      "1: each end pair's mean x held by a spring during the loading"};
   }
   return d;
 }

@@ -98,7 +98,7 @@ ojson options_json(const BiaxialSuiteOptions& o) {
     j["test"]["membrane"] = ojson{{"stiffness_factor", t.membrane.stiffness_factor},
                                   {"radius_factor", t.membrane.radius_factor},
                                   {"spacing_factor", t.membrane.spacing_factor},
-                                  {"ends", t.membrane.clamp_ends ? "clamped" : "free"}};
+                                  {"ends", t.membrane.clamp_ends ? "clamped" : (t.membrane.anchor_ends ? "anchored" : "free")}};
   return j;
 }
 

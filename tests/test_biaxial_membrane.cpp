@@ -228,7 +228,7 @@ TEST_CASE("a membrane stiffer than the time step allows is reported, not run", "
   CHECK(r.summary.message.find("membrane") != std::string::npos);
 }
 
-TEST_CASE("clamped membrane ends hold a sheared specimen on the platens; free ends let it drift off",
+TEST_CASE("clamped or anchored membrane ends hold a sheared specimen on the platens; free ends let it drift off",
           "[biaxial][membrane][slow]") {
   // The case that ended "membrane leaked" in the sand study (reports/sand/README.md): the
   // paper-size specimen (1 cm x 2 cm) compacted to 300 Pa, seed 1, sheared at 300 Pa. With
@@ -255,6 +255,14 @@ TEST_CASE("clamped membrane ends hold a sheared specimen on the platens; free en
   CHECK(clamped.final_axial_strain >= 0.0999);
   CHECK(clamped.worst_servo_deviation < 0.02);
   o.membrane.clamp_ends = false;
+  o.membrane.anchor_ends = true;
+  const BiaxialResult anchored = run_biaxial_test(sand(), s, o);
+  INFO(anchored.summary.message);
+  CHECK(anchored.ok());
+  CHECK(anchored.final_axial_strain >= 0.0999);
+  // The anchor's two forces on an end pair are equal and cancel in the mean sigma_3.
+  CHECK(anchored.worst_servo_deviation < 0.01);
+  o.membrane.anchor_ends = false;
   const BiaxialResult free_ends = run_biaxial_test(sand(), s, o);
   INFO(free_ends.summary.message);
   CHECK(free_ends.summary.termination == BiaxialSummary::kUnstable);

@@ -434,6 +434,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     if (membrane_boundary && o.membrane.clamp_ends) {
       membrane.clamp_ends(world);
       membrane_step = -1;  // the measure of this step changes with the clamp
+    } else if (membrane_boundary && o.membrane.anchor_ends) {
+      membrane.anchor_ends(world);
     }
     sum.confinement_time_s = seconds_since(t_conf);
 

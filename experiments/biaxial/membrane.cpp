@@ -98,6 +98,14 @@ void Membrane::apply(World& world, double pressure, double thickness) const {
         const double len = std::sqrt(dot(d, d));
         if (len > 0.0) f += d * (k * (len - rest) / len);
       }
+      // Anchored ends: the mean x of each platen's two end discs is tied to where it was at the
+      // start of the loading by a spring of stiffness k, half of its force on each disc.
+      if (anchored_ && (i == 0 || i == n - 1)) {
+        const int end = i == 0 ? 0 : 1;
+        const int l = end == 0 ? chain_[0].front() : chain_[0].back();
+        const int r = end == 0 ? chain_[1].front() : chain_[1].back();
+        f.x -= 0.5 * k * (0.5 * (pos[l].x + pos[r].x) - anchor_x_[end]);
+      }
       world.set_external_force(c[i], f);
     }
   }
@@ -115,6 +123,13 @@ double Membrane::spring_critical_time_step(const World& world, double pressure, 
 void Membrane::follow_platens(World& world, double bottom_velocity, double top_velocity) const {
   world.groups()[group_bottom_].velocity = Vec2{0.0, bottom_velocity};
   world.groups()[group_top_].velocity = Vec2{0.0, top_velocity};
+}
+
+void Membrane::anchor_ends(const World& world) {
+  const std::vector<Vec2>& pos = world.positions();
+  anchor_x_ = {0.5 * (pos[chain_[0].front()].x + pos[chain_[1].front()].x),
+               0.5 * (pos[chain_[0].back()].x + pos[chain_[1].back()].x)};
+  anchored_ = true;
 }
 
 void Membrane::clamp_ends(World& world) {
@@ -188,9 +203,10 @@ bool Membrane::contains(const World& world, int specimen_particles, double botto
                       "specimen particle %d at (%.6g, %.6g) m is outside the membrane: the "
                       "membrane leaked (%s)",
                       id, p.x, p.y,
-                      clamped_ ? "try a larger radius_factor"
-                               : "with free ends the specimen can drift sideways along the platens "
-                                 "after a shear band, docs/biaxial.md; try --membrane-ends clamped");
+                      clamped_ || anchored_
+                          ? "try a larger radius_factor"
+                          : "with free ends the specimen can drift sideways along the platens "
+                            "after a shear band, docs/biaxial.md; try --membrane-ends anchored");
         *message = buf;
       }
       return false;

@@ -89,6 +89,11 @@ struct MembraneOptions {
   /// End discs fixed to the platens in x from the start of the loading (see above,
   /// --membrane-ends clamped); false (default): free in x throughout.
   bool clamp_ends = false;
+  /// From the start of the loading, the mean x of each platen's two end discs is tied to its
+  /// value then by a spring of stiffness k_c (half its force on each disc): the common drift
+  /// along the platens is held, the ends still spread and close freely, and the tether's
+  /// forces cancel in the mean sigma_3 (--membrane-ends anchored).
+  bool anchor_ends = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -115,6 +120,8 @@ class Membrane {
   /// Fixes the end discs in x where they are (World::set_group_fix); measure() then sums the
   /// inner discs only (see the file comment).
   void clamp_ends(World& world);
+  /// Records the end pairs' mean x for the anchor (see MembraneOptions::anchor_ends).
+  void anchor_ends(const World& world);
   bool clamped() const { return clamped_; }
 
   struct Measure {
@@ -142,6 +149,8 @@ class Membrane {
   double stiffness_factor_ = 0.0;
   int group_bottom_ = 0, group_top_ = 0;
   bool clamped_ = false;
+  bool anchored_ = false;
+  std::array<double, 2> anchor_x_{};  // bottom, top [m]
 };
 
 }  // namespace demcal::biaxial

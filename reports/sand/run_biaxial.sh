@@ -26,6 +26,8 @@ variant() { # name sed-expression: a copy of the sand file with one value change
 run membrane "$SAND" --boundary membrane --seeds 3
 # The same with the membrane's ends clamped to the platens during the loading (docs/biaxial.md).
 run membrane_clamped "$SAND" --boundary membrane --membrane-ends clamped --seeds 3
+# ... and with the end pairs anchored (their mean x held by a spring).
+run membrane_anchored "$SAND" --boundary membrane --membrane-ends anchored --seeds 3
 # Boundary: rigid servo walls on the same specimens (seed 1).
 run rigid "$SAND" --boundary rigid
 # Membrane stiffness x 10 (a stiffer membrane adds confinement of its own).
