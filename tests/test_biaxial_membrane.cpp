@@ -168,6 +168,10 @@ TEST_CASE("membrane options are validated", "[biaxial][membrane]") {
   o = MembraneOptions{};
   o.stiffness_factor = -1.0;
   CHECK_FALSE(o.IsValid(&e));
+  o = MembraneOptions{};
+  o.clamp_ends = o.anchor_ends = true;
+  CHECK_FALSE(o.IsValid(&e));
+  CHECK(e.find("clamped or anchored") != std::string::npos);
   BiaxialOptions b;
   b.boundary = BiaxialOptions::Boundary::kMembrane;
   b.membrane.spacing_factor = 3.0;

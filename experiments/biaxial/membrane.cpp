@@ -23,6 +23,8 @@ bool MembraneOptions::IsValid(std::string* error) const {
                 "specimen discs pass through the gaps)");
   if (!(stiffness_factor >= 0.0 && std::isfinite(stiffness_factor)))
     return fail("membrane stiffness_factor must be >= 0 [-]");
+  if (clamp_ends && anchor_ends)
+    return fail("membrane ends are either clamped or anchored, not both (clamp_ends, anchor_ends)");
   return true;
 }
 
