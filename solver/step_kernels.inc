@@ -187,16 +187,18 @@ void World::compute_pair_forces() {
           const Vec2 q = closest_point_on_segment(w.p1, w.p2, xi);
           const Vec2 dx = q - xi;  // from the particle to the wall
           const double d2 = dot(dx, dx);
-          if (d2 >= ri * ri || d2 == 0.0) {
+          // A centre beyond a one-sided wall (line_wall.h) is pushed back along its normal.
+          const bool crossed = w.side != 0 && crossed_wall(w, xi);
+          if (!crossed && (d2 >= ri * ri || d2 == 0.0)) {
             wc_shear_[c] = 0.0;
             if constexpr (kRolling) wc_roll_[c] = 0.0;
             wc_force_[c] = Vec2{};
             continue;
           }
           const double d = std::sqrt(d2);
-          const Vec2 nrm = dx * (1.0 / d);
+          const Vec2 nrm = crossed ? -allowed_normal(w) : dx * (1.0 / d);
           const Vec2 t = perp(nrm);
-          const double un = ri - d;
+          const double un = crossed ? ri + d : ri - d;
           const double ai = ri - 0.5 * un;
           const Vec2 dv = w.velocity - vi;
           double vt = dot(dv, t);

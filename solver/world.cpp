@@ -154,6 +154,9 @@ World::World(WorldSetup setup)
       throw std::invalid_argument("wall '" + w.name + "' has no valid material");
     if (!is_finite(w.p1) || !is_finite(w.p2) || !is_finite(w.velocity))
       throw std::invalid_argument("wall '" + w.name + "' has a non-finite coordinate");
+    if (w.side < -1 || w.side > 1)
+      throw std::invalid_argument("wall '" + w.name + "' has side " + std::to_string(w.side) +
+                                  " (must be -1, 0 or +1)");
   }
   const auto& ps = setup.particles;
   const std::size_t n = ps.size();
@@ -1014,7 +1017,8 @@ void World::finish_step() {
 // ----------------------------------------------------------------------------------------
 
 double World::wall_overlap(int i, const LineWall& w) const {
-  return radius_[i] - norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+  const double d = norm(pos_[i] - closest_point_on_segment(w.p1, w.p2, pos_[i]));
+  return crossed_wall(w, pos_[i]) ? radius_[i] + d : radius_[i] - d;
 }
 
 double World::kinetic_energy() const {

@@ -25,7 +25,14 @@ std::vector<LineWall> make_box_walls(const BoxGeometry& b, double extension, int
   w[kTop].name = "top";
   w[kTop].p1 = {b.left - e, b.top};
   w[kTop].p2 = {b.right + e, b.top};
-  for (LineWall& x : w) x.material = material;
+  // One-sided, towards the box (line_wall.h): a small disc pressed through a wall by a force
+  // chain is pushed back in, not out (seen with the sand paper's soft linear contacts at
+  // 300 Pa, reports/sand). Until a centre crosses, the forces are bitwise a two-sided wall's.
+  const Vec2 centre{0.5 * (b.left + b.right), 0.5 * (b.bottom + b.top)};
+  for (LineWall& x : w) {
+    x.material = material;
+    x.side = side_of(x, centre);
+  }
   return w;
 }
 

@@ -197,7 +197,11 @@ bool Membrane::contains(const World& world, int specimen_particles, double botto
   for (int id = 0; id < specimen_particles; ++id) {
     if (!world.active(id)) continue;
     const Vec2 p = pos[id];
-    const bool inside = p.y > bottom && p.y < top && p.x > chain_x(0, p.y) && p.x < chain_x(1, p.y);
+    // The platens are one-sided walls (box_walls.cpp): a centre pressed up to one radius
+    // beyond a platen is still held, and pushed back.
+    const double r = world.radii()[id];
+    const bool inside =
+        p.y > bottom - r && p.y < top + r && p.x > chain_x(0, p.y) && p.x < chain_x(1, p.y);
     if (!inside) {
       if (message) {
         char buf[256];

@@ -63,7 +63,8 @@
 // its own loaded length, the width between the membranes at its end (bottom_width,
 // top_width): pressure and platens then close the contour and cancel exactly.
 // Leak check: contains() tells whether every specimen centre lies between the chains (at its
-// height) and between the platens.
+// height) and between the platens (a centre up to its radius beyond a platen counts as inside:
+// the platens are one-sided walls that push it back, line_wall.h).
 //
 // Units SI; compression positive; p in Pa, t the stress thickness [m].
 #pragma once

@@ -23,7 +23,12 @@ std::vector<LineWall> make_platens(double left, double right, double bottom, dou
   w[kTopPlaten].name = "top_platen";
   w[kTopPlaten].p1 = {left, top};
   w[kTopPlaten].p2 = {right, top};
-  for (LineWall& x : w) x.material = material;
+  // One-sided, towards the specimen (line_wall.h; bitwise two-sided until a centre crosses).
+  const Vec2 centre{0.5 * (left + right), 0.5 * (bottom + top)};
+  for (LineWall& x : w) {
+    x.material = material;
+    x.side = side_of(x, centre);
+  }
   return w;
 }
 
