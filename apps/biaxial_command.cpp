@@ -51,6 +51,10 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--compaction", a.compaction_mpa,
                   "Specimen compaction stress [MPa] (default: the material's [laboratory] value, else 2)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--preparation-friction", a.preparation_friction,
+                  "Particle friction while the specimen is expanded and compacted [-] (default 0:\n"
+                  "the densest specimen; experiments/biaxial/specimen.h)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--profile", a.profile,
                   "Settings: paper (4 km x 8 km, 2e-5 /s to 20 % strain, full curves; default) or fast "
                   "(5.6 km x 11.2 km, 8e-5 /s, stop at 70 % of the peak after the peak: for calibration)")
@@ -81,6 +85,10 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
                   "spring) or clamped to the platens (sigma_3 departs by 1-3 % at large strain; docs/biaxial.md)")
       ->check(CLI::IsMember({"free", "anchored", "clamped"}));
   cmd->add_option("--wall-friction", a.wall_friction, "Friction of platens and walls [-] (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gravity", a.gravity,
+                  "Gravity along -y during the whole test [m/s^2] (default 0; sigma_1 stays the\n"
+                  "mean of the two platens)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--bond-after-confinement", a.bond_after_confinement,
                 "Create the bonds at sigma_3 instead of at the compaction stress");
@@ -117,6 +125,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   if (!std::isnan(a.width)) o.specimen.width = a.width;
   if (!std::isnan(a.height)) o.specimen.height = a.height;
   if (!std::isnan(a.compaction_mpa)) o.specimen.compaction_stress = a.compaction_mpa * 1e6;
+  o.specimen.friction = a.preparation_friction;
   o.specimen.threads = a.threads;
   if (!std::isnan(a.dt)) o.test.dt = a.dt;
   if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
@@ -129,6 +138,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   if (!std::isnan(a.max_strain)) o.test.max_axial_strain = a.max_strain;
   if (!std::isnan(a.post_peak_stop)) o.test.post_peak_stop_fraction = a.post_peak_stop;
   o.test.wall_friction = a.wall_friction;
+  o.test.gravity = a.gravity;
   o.test.bond_after_confinement = a.bond_after_confinement;
   o.test.threads = a.threads;
   o.jobs = a.jobs;

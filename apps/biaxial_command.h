@@ -44,6 +44,8 @@ struct BiaxialArguments {
   double max_strain = std::nan("");   ///< [-]
   double post_peak_stop = std::nan("");  ///< fraction of the peak [-]; 0 = off
   double wall_friction = 0.0;         ///< [-]
+  double gravity = 0.0;               ///< along -y [m/s^2]
+  double preparation_friction = 0.0;  ///< particle friction of the specimen preparation [-]
   bool bond_after_confinement = false;
   int threads = 1;                    ///< per test
   double dt = std::nan("");           ///< time step [s] of the tests; NaN: the material's

@@ -99,6 +99,9 @@ ojson options_json(const BiaxialSuiteOptions& o) {
                                   {"radius_factor", t.membrane.radius_factor},
                                   {"spacing_factor", t.membrane.spacing_factor},
                                   {"ends", t.membrane.clamp_ends ? "clamped" : (t.membrane.anchor_ends ? "anchored" : "free")}};
+  if (s.friction > 0.0) j["specimen"]["preparation_friction"] = s.friction;
+  // Gravity only when on (the default 0 keeps the summaries of earlier runs unchanged).
+  if (t.gravity > 0.0) j["test"]["gravity_m_s2"] = t.gravity;
   return j;
 }
 

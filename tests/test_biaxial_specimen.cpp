@@ -100,6 +100,22 @@ TEST_CASE("the packing thickness rule servoes with the specimen's own thickness"
   for (double side : s.stresses.side) CHECK(side == Approx(2.0e6).epsilon(0.01));
 }
 
+TEST_CASE("friction during the preparation gives a looser specimen", "[biaxial]") {
+  SpecimenOptions o = small_options(2);
+  const Specimen dense = build_specimen(paper_material(), o);
+  o.friction = 0.5;
+  const Specimen loose = build_specimen(paper_material(), o);
+  INFO(dense.BriefReport() << "\n" << loose.BriefReport());
+  REQUIRE(dense.ok());
+  REQUIRE(loose.ok());
+  CHECK(loose.packing < dense.packing - 0.01);
+  CHECK(loose.coordination_number < dense.coordination_number);
+  o.friction = -0.1;
+  const Specimen bad = build_specimen(paper_material(), o);
+  CHECK(bad.status == Specimen::kInvalidInput);
+  CHECK(bad.message.find("friction") != std::string::npos);
+}
+
 TEST_CASE("bad specimen options are reported, not thrown", "[biaxial]") {
   const DemMaterial m = paper_material();
   SpecimenOptions o = small_options(1);

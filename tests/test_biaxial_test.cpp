@@ -11,6 +11,7 @@
 #include "experiments/biaxial/biaxial_test.h"
 #include "biaxial_support.h"
 #include "experiments/material/material_file.h"
+#include "solver/mass_model.h"
 
 using demcal::biaxial::BiaxialOptions;
 using demcal::biaxial::BiaxialResult;
@@ -161,6 +162,37 @@ TEST_CASE("bonding at the confining pressure and wall friction are options of th
   CHECK(r.summary.bonds_created > 100);
   CHECK(r.summary.bonds_created != plain.summary.bonds_created);  // more contacts at 10 MPa
   CHECK(r.worst_servo_deviation < 0.01);
+}
+
+// With gravity the bottom platen carries the top platen's load plus the specimen's weight:
+// sigma_bottom - sigma_top = sum m_i g / (W t) in the quasi-static loading (the lateral walls
+// are frictionless). g = 0.5 m/s^2 gives the paper's 1 km x 2 km specimen a weight stress of
+// about 2.3 MPa at sigma_3 = 10 MPa.
+TEST_CASE("with gravity the platens differ by the specimen's weight", "[biaxial]") {
+  BiaxialOptions o = quick_options();
+  o.max_axial_strain = 0.01;
+  o.gravity = 0.5;
+  const DemMaterial m = paper_material();
+  const BiaxialResult r = run_biaxial_test(m, small_specimen(), o);
+  INFO(r.summary.BriefReport());
+  REQUIRE(r.ok());
+  REQUIRE(r.rows.size() > 5);
+  double weight = 0.0;  // [N]
+  for (const auto& p : small_specimen().particles)
+    weight += demcal::particle_mass(m.mass_model, p.radius, m.density, r.thickness) * o.gravity;
+  double measured = 0.0, expected = 0.0;
+  for (const auto& row : r.rows) {
+    measured += row.sigma_bottom - row.sigma_top;
+    expected += weight / (row.width * r.thickness);
+    CHECK(row.sigma1 == Approx(0.5 * (row.sigma_bottom + row.sigma_top)));
+  }
+  INFO("weight stress " << expected / r.rows.size() << " Pa, measured " << measured / r.rows.size());
+  CHECK(expected / r.rows.size() > 1e6);
+  CHECK(measured == Approx(expected).epsilon(0.01));  // measured: 0.06 %
+  o.gravity = -1.0;
+  const BiaxialResult bad = run_biaxial_test(paper_material(), small_specimen(), o);
+  CHECK(bad.summary.termination == BiaxialSummary::kInvalidInput);
+  CHECK(bad.summary.message.find("gravity") != std::string::npos);
 }
 
 TEST_CASE("bad biaxial input is reported in the summary, never thrown", "[biaxial]") {

@@ -36,6 +36,7 @@ std::string format(const char* fmt, auto... args) {
 struct WallSample {
   double axial_strain = 0.0, lateral_strain = 0.0, volumetric_strain = 0.0;
   double sigma1 = 0.0, sigma3 = 0.0, width = 0.0, height = 0.0;
+  double sigma_bottom = 0.0, sigma_top = 0.0;
 };
 struct WallMean {
   WallSample sum;
@@ -48,13 +49,15 @@ struct WallMean {
     sum.sigma3 += w.sigma3;
     sum.width += w.width;
     sum.height += w.height;
+    sum.sigma_bottom += w.sigma_bottom;
+    sum.sigma_top += w.sigma_top;
     ++count;
   }
   WallSample mean() const {
     const double f = count > 0 ? 1.0 / count : 0.0;
     return WallSample{sum.axial_strain * f, sum.lateral_strain * f, sum.volumetric_strain * f,
                       sum.sigma1 * f,       sum.sigma3 * f,         sum.width * f,
-                      sum.height * f};
+                      sum.height * f,       sum.sigma_bottom * f,   sum.sigma_top * f};
   }
 };
 
@@ -148,6 +151,7 @@ bool BiaxialOptions::IsValid(std::string* error) const {
   if (!(energy_growth_factor > 1.0)) return fail("energy_growth_factor must be > 1");
   if (averaging_steps < 1) return fail("averaging_steps must be >= 1");
   if (!(wall_friction >= 0.0) || !std::isfinite(wall_friction)) return fail("wall_friction must be >= 0");
+  if (!(gravity >= 0.0) || !std::isfinite(gravity)) return fail("gravity must be >= 0 [m/s^2]");
   std::string e;
   if (!servo.IsValid(&e)) return fail(e);
   if (boundary == Boundary::kMembrane && !membrane.IsValid(&e)) return fail(e);
@@ -217,6 +221,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     setup.options.thickness = material.mass_model == MassModel::kDisc ? material.thickness : 0.0;
     setup.options.threads = o.threads;
     setup.options.energy_growth_factor = o.energy_growth_factor;
+    const Vec2 gravity{0.0, o.gravity > 0.0 ? -o.gravity : 0.0};
+    setup.options.gravity = gravity;
     Material wall = material.contact_material(o.wall_friction);
     wall.name = "wall";
     setup.materials = {material.contact_material(0.0), wall};
@@ -361,8 +367,12 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     // With the membrane the lateral walls are not servoed, and neither is the bottom platen:
     // the membrane's end discs are held in y by the platens, so nothing else fixes the
     // specimen's position along y; the fixed bottom platen does (the top one is servoed).
+    // With gravity (rigid walls) the bottom wall is fixed as well: it carries the weight
+    // besides sigma_3, and servoed to sigma_3 with the top one it would let the specimen sink
+    // without end.
+    const bool fixed_bottom = membrane_boundary || o.gravity > 0.0;
     const std::array<bool, 4> all = membrane_boundary ? std::array<bool, 4>{false, false, false, true}
-                                                      : std::array<bool, 4>{true, true, true, true};
+                                                      : std::array<bool, 4>{true, true, !fixed_bottom, true};
 
     if (membrane_boundary) {
       const double spring_step = membrane.spring_critical_time_step(world, sigma3, t);
@@ -389,7 +399,7 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
                                "%.4g/%.4g/%.4g/%.4g MPa, unbalanced force ratio %.3g)",
                                sigma3 * 1e-6, static_cast<long long>(o.max_confinement_steps),
                                st.side[0] * 1e-6, st.side[1] * 1e-6, st.side[2] * 1e-6,
-                               st.side[3] * 1e-6, unbalanced_force_ratio(world, specimen_particles)));
+                               st.side[3] * 1e-6, unbalanced_force_ratio(world, specimen_particles, gravity)));
         }
         if (o.max_steps > 0 && total_steps() >= o.max_steps) {
           sum.confinement_time_s = seconds_since(t_conf);
@@ -419,9 +429,9 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
           // Every wall (membrane: the membranes and the servoed top platen; the fixed bottom
           // platen carries what the end widths leave, see membrane.h).
           for (int k = 0; k < 4; ++k)
-            if (!(membrane_boundary && k == kBottom))
+            if (!(fixed_bottom && k == kBottom))
               within = within && std::abs(st.side[k] / sigma3 - 1.0) <= o.confinement_tolerance;
-          steady = within && unbalanced_force_ratio(world, specimen_particles) <= o.quasi_static_ratio;
+          steady = within && unbalanced_force_ratio(world, specimen_particles, gravity) <= o.quasi_static_ratio;
         }
         if (o.dt <= 0.0 && sum.confinement_steps % kDtUpdateEvery == 0)
           update_dt(servo, world.critical_time_step());
@@ -479,6 +489,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       w.sigma3 = st.sigma_x();
       w.width = b.width();
       w.height = b.height();
+      w.sigma_bottom = st.side[kBottom];
+      w.sigma_top = st.side[kTop];
       return w;
     };
     auto make_row = [&](int64_t step, const WallSample& w) {
@@ -493,13 +505,15 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
       row.deviator = w.sigma1 - w.sigma3;
       row.width = w.width;
       row.height = w.height;
+      row.sigma_bottom = w.sigma_bottom;
+      row.sigma_top = w.sigma_top;
       row.bonds_intact = world.bonds_intact();
       row.bonds_broken_tension = broken_t;
       row.bonds_broken_shear = broken_s;
       row.inertial_number = inertial_number(o.strain_rate, mean_diameter, material.density,
                                             0.5 * (row.sigma1 + row.sigma3));
       row.kinetic_energy_ratio = kinetic_energy_ratio(world);
-      row.unbalanced_force_ratio = unbalanced_force_ratio(world, specimen_particles);
+      row.unbalanced_force_ratio = unbalanced_force_ratio(world, specimen_particles, gravity);
       return row;
     };
 

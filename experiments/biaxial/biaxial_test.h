@@ -117,6 +117,14 @@ struct BiaxialOptions {
   double servo_tolerance = 0.01;       ///< worst allowed |sigma_3 / target - 1| [-]
   double servo_abort_deviation = 0.1;  ///< the run stops beyond this deviation [-]
   double wall_friction = 0.0;          ///< friction of platens and lateral walls [-]
+  /// Gravity along -y [m/s^2], >= 0; default 0 (the biaxial tests of both papers as read).
+  /// With gravity the platens carry different loads (bottom = top + the specimen's weight
+  /// per width / t); sigma_1 stays their mean, i.e. the specimen's mean vertical stress, and
+  /// the unbalanced force ratio includes m g; the bottom wall stays fixed during the
+  /// confinement (the top one is servoed to sigma_3), as with the membrane. For a study of the sand paper's cohesion
+  /// (reports/sand): its specimen's weight per width at t = 1 m is of the order of its
+  /// stresses.
+  double gravity = 0.0;
   bool bond_after_confinement = false; ///< bond at sigma_3 instead of at the specimen's stress
   /// WorldOptions::energy_growth_factor of the test [-]. A bond that fails in a quiet
   /// specimen releases up to C A (4.5e11 N for the paper's values) in one step, so the
@@ -151,6 +159,9 @@ struct BiaxialRow {
   double sigma3 = 0.0;            ///< [Pa]
   double deviator = 0.0;          ///< [Pa]
   double width = 0.0, height = 0.0;  ///< [m]
+  /// The two platens' stresses [Pa] (sigma1 is their mean; they differ by the specimen's
+  /// weight with gravity). Not in the CSV.
+  double sigma_bottom = 0.0, sigma_top = 0.0;
   int64_t bonds_intact = 0;
   int64_t bonds_broken_tension = 0;
   int64_t bonds_broken_shear = 0;

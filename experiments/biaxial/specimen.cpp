@@ -103,7 +103,8 @@ double sum_disc_area(const std::vector<double>& radii) {
   return a;
 }
 
-// The preparation's World: friction 0, local damping, four walls around `box`.
+// The preparation's World: particle friction o.friction (default 0), local damping, four
+// frictionless walls around `box`.
 WorldSetup preparation_setup(const DemMaterial& material, const SpecimenOptions& o,
                              const std::vector<double>& radii, double scale,
                              const std::vector<SpecimenParticle>& state, const BoxGeometry& box,
@@ -117,6 +118,7 @@ WorldSetup preparation_setup(const DemMaterial& material, const SpecimenOptions&
   m.damping_coefficient = o.damping_coefficient;
   Material wall = m;
   wall.name = "wall";
+  if (o.friction > 0.0) m.friction = o.friction;
   setup.materials = {m, wall};
   for (std::size_t i = 0; i < radii.size(); ++i) {
     ParticleInit p;
@@ -171,6 +173,7 @@ bool SpecimenOptions::IsValid(std::string* error) const {
   if (!(target_packing > 0.0 && target_packing < 1.0)) return fail("target_packing must be in (0, 1)");
   if (!(initial_radius_scale > 0.0 && initial_radius_scale <= 1.0))
     return fail("initial_radius_scale must be in (0, 1]");
+  if (!(friction >= 0.0) || !std::isfinite(friction)) return fail("friction must be >= 0 [-]");
   if (max_placement_tries < 1) return fail("max_placement_tries must be >= 1");
   if (expansion_stages < 0 || expansion_steps < 0) return fail("expansion_stages and expansion_steps must be >= 0");
   if (!(dt >= 0.0) || !std::isfinite(dt)) return fail("dt must be >= 0 [s] (0 = dt_safety)");

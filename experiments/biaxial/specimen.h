@@ -7,8 +7,9 @@
 //   2. placement: each disc at initial_radius_scale of its radius is put at a uniform random
 //      position inside the box, rejecting overlaps (max_placement_tries per disc);
 //   3. radius expansion: the radii grow linearly to full size in expansion_stages stages of
-//      expansion_steps steps each, friction 0, local damping, the four walls fixed;
-//   4. isotropic servo compaction: friction 0, the four walls (servo.h) hold the compaction
+//      expansion_steps steps each, friction 0 (options.friction), local damping, the four
+//      walls fixed;
+//   4. isotropic servo compaction: friction 0 (options.friction), the four walls (servo.h) hold the compaction
 //      stress until quasi-static: every wall stress within stress_tolerance of the target and
 //      the unbalanced force ratio (quasi_static.h) below quasi_static_ratio, checked every
 //      check_every steps.
@@ -51,6 +52,11 @@ struct SpecimenOptions {
   /// frictionless jamming density (about 0.84 for this mix) the compaction closes the box.
   double target_packing = 0.82;
   double initial_radius_scale = 0.6;  ///< radii at placement / full radii [-], in (0, 1]
+  /// Particle-particle friction during the expansion and the compaction [-] (the walls stay
+  /// frictionless). Default 0: the densest specimen, PFC's usual practice. With friction the
+  /// specimen is looser; each expansion stage is a new World, so the tangential springs
+  /// restart at every stage (10 stages by default).
+  double friction = 0.0;
   int max_placement_tries = 100000;   ///< per disc
   int expansion_stages = 10;
   int expansion_steps = 500;          ///< steps per expansion stage
