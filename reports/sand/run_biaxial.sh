@@ -40,3 +40,7 @@ run damping_0.1 "$(variant damp01 's/^damping_coefficient = 0.4 .*/damping_coeff
 run compaction_300Pa "$SAND" --boundary membrane --compaction 0.0003
 # Numerics: loading four times slower.
 P=0.00005,0.0003 run rate_0.0125 "$SAND" --boundary membrane --strain-rate 0.0125
+# Gravity during the test (the specimen's weight per width at t = 1 m is about 213 Pa).
+run gravity_10 "$SAND" --boundary membrane --gravity 10
+# The paper's preparation read as expansion with particle friction (0.3) instead of frictionless.
+run preparation_friction_0.3 "$SAND" --boundary membrane --preparation-friction 0.3
