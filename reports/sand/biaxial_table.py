@@ -45,9 +45,11 @@ def main():
     ap.add_argument("--runs", default=str(pathlib.Path(__file__).parent / "runs"))
     ap.add_argument("--figure")
     a = ap.parse_args()
-    runs = sorted(p for p in pathlib.Path(a.runs).iterdir() if (p / "summary.json").exists())
+    # Biaxial suites only (the repose runs share the folder; their summaries have no "tests").
+    runs = sorted(p for p in pathlib.Path(a.runs).iterdir()
+                  if (p / "summary.json").exists() and "tests" in json.loads((p / "summary.json").read_text()))
     if not runs:
-        sys.exit(f"error: no run with a summary.json in {a.runs}")
+        sys.exit(f"error: no biaxial run with a summary.json in {a.runs}")
     data = {r.name: load(r) for r in runs}
 
     main_run = "membrane" if "membrane" in data else runs[0].name
