@@ -69,6 +69,10 @@ CLI::App* add_biaxial_command(CLI::App& app, BiaxialArguments& a) {
   cmd->add_option("--dt", a.dt, "Time step [s] of the tests (default: the material's [laboratory] time step, else\n"
                                   "0.05 s; the specimen keeps its own time step, so changing dt keeps the specimen)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-retries", a.dt_retries,
+                  "Reruns of a test stopped by the time-step guard, each at 0.7 x its dt (default 2;\n"
+                  "0: such a test ends unstable)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--averaging-steps", a.averaging_steps,
                   "Window [steps] of the means that define the peak and the servo deviation (default 100)")
       ->check(CLI::PositiveNumber);
@@ -128,6 +132,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   o.specimen.friction = a.preparation_friction;
   o.specimen.threads = a.threads;
   if (!std::isnan(a.dt)) o.test.dt = a.dt;
+  o.test.dt_retries = a.dt_retries;
   if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
   if (!std::isnan(a.membrane_stiffness)) o.test.membrane.stiffness_factor = a.membrane_stiffness;
   o.test.membrane.clamp_ends = a.membrane_ends == "clamped";

@@ -46,6 +46,7 @@ struct BiaxialArguments {
   double wall_friction = 0.0;         ///< [-]
   double gravity = 0.0;               ///< along -y [m/s^2]
   double preparation_friction = 0.0;  ///< particle friction of the specimen preparation [-]
+  int dt_retries = 2;                 ///< BiaxialOptions::dt_retries
   bool bond_after_confinement = false;
   int threads = 1;                    ///< per test
   double dt = std::nan("");           ///< time step [s] of the tests; NaN: the material's

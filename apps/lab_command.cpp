@@ -73,6 +73,9 @@ void add_common_options(CLI::App* cmd, LabArguments& a) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--dt", a.dt, "Time step [s] of the test (default 0.05; the specimen is prepared at 0.05 s)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-retries", a.dt_retries,
+                  "Reruns of a test stopped by the time-step guard, each at 0.7 x its dt (default 2; 0: off)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--wall-friction", a.wall_friction, "Platen friction [-] (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--post-peak-stop", a.stop_fraction,
@@ -85,10 +88,11 @@ void add_common_options(CLI::App* cmd, LabArguments& a) {
               "output error.\n");
 }
 
-void apply_common(const LabArguments& a, biaxial::SpecimenOptions& specimen, double& dt, double& wall_friction,
-                  double& stop_fraction, int& threads) {
+void apply_common(const LabArguments& a, biaxial::SpecimenOptions& specimen, double& dt, int& dt_retries,
+                  double& wall_friction, double& stop_fraction, int& threads) {
   if (!std::isnan(a.compaction_mpa)) specimen.compaction_stress = a.compaction_mpa * 1e6;
   if (!std::isnan(a.dt)) dt = a.dt;
+  dt_retries = a.dt_retries;
   if (!std::isnan(a.wall_friction)) wall_friction = a.wall_friction;
   if (!std::isnan(a.stop_fraction)) stop_fraction = a.stop_fraction;
   threads = a.threads;
@@ -191,7 +195,7 @@ int run_ucs_command(const UcsArguments& a, std::ostream& out, std::ostream& err)
   const std::optional<material::DemMaterial> material = read_material(a.material, err);
   if (!material) return kExitInvalidInput;
   UcsOptions o;
-  apply_common(a, o.specimen, o.dt, o.wall_friction, o.post_peak_stop_fraction, o.threads);
+  apply_common(a, o.specimen, o.dt, o.dt_retries, o.wall_friction, o.post_peak_stop_fraction, o.threads);
   o.specimen.threads = a.threads;
   if (!std::isnan(a.strain_rate)) o.strain_rate = a.strain_rate;
   if (!std::isnan(a.width)) o.specimen.width = a.width;
@@ -210,7 +214,7 @@ int run_brazilian_command(const BrazilianArguments& a, std::ostream& out, std::o
   const std::optional<material::DemMaterial> material = read_material(a.material, err);
   if (!material) return kExitInvalidInput;
   BrazilianOptions o;
-  apply_common(a, o.specimen, o.dt, o.wall_friction, o.post_peak_stop_fraction, o.threads);
+  apply_common(a, o.specimen, o.dt, o.dt_retries, o.wall_friction, o.post_peak_stop_fraction, o.threads);
   if (!std::isnan(a.loading_rate)) o.loading_rate = a.loading_rate;
   if (!std::isnan(a.diameter)) o.diameter = a.diameter;
   std::string problem;

@@ -46,6 +46,7 @@ struct LabArguments {
   double compaction_mpa = std::nan("");  ///< specimen compaction stress [MPa]
   double dt = std::nan("");              ///< time step [s]
   double wall_friction = std::nan("");   ///< platen friction [-]
+  int dt_retries = 2;                    ///< reruns at the time-step guard (UcsOptions::dt_retries)
   double stop_fraction = std::nan("");   ///< post-peak stop fraction [-]
   bool quiet = false;
   bool no_figures = false;

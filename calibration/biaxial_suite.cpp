@@ -188,6 +188,7 @@ BiaxialSuiteResult run_biaxial_suite(const biaxial::DemMaterial& material,
     for (int p = 0; p < n_p; ++p) {
       const SuiteTest& t = r.tests[static_cast<std::size_t>(s) * n_p + p];
       ++r.tests_run;
+      if (t.result.summary.dt_reruns > 0) ++r.tests_rerun_dt;
       if (!t.result.ok()) {
         seed.all_converged = false;
         continue;

@@ -131,6 +131,7 @@ struct BiaxialSuiteResult {
 
   int tests_run = 0;
   int tests_converged = 0;
+  int tests_rerun_dt = 0;  ///< tests rerun at a smaller dt after the time-step guard
   double worst_servo_deviation = 0.0;  ///< max over the converged tests [-]
   double wall_time_s = 0.0;            ///< whole suite [s]
   double test_time_s = 0.0;            ///< sum of the tests' own times [s] (cost in core time)

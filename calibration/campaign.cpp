@@ -76,6 +76,8 @@ class Tracker {
     r.simulations = simulations_;
     r.from_log = from_log_;
     r.failures = failures_;
+    r.tests_rerun_dt = tests_rerun_dt_;
+    r.points_with_dt_reruns = points_with_dt_reruns_;
     r.batches = batches_;
     r.history = history_;
     if (best_) {
@@ -93,6 +95,8 @@ class Tracker {
     if (e.from_log) ++from_log_;
     else ++simulations_;
     const EvaluationRecord& rec = e.record;
+    tests_rerun_dt_ += rec.dt_reruns;
+    if (rec.dt_reruns > 0) ++points_with_dt_reruns_;
     CampaignStep step;
     step.point = static_cast<int>(seen_.size());
     step.simulations = simulations_;
@@ -144,6 +148,7 @@ class Tracker {
   std::vector<std::pair<std::vector<double>, std::vector<double>>> ok_points_;
   std::vector<CampaignStep> history_;
   int simulations_ = 0, from_log_ = 0, failures_ = 0, batches_ = 0;
+  int tests_rerun_dt_ = 0, points_with_dt_reruns_ = 0;
   bool hit_ = false, stop_ = false, exhausted_ = false;
 };
 

@@ -58,6 +58,10 @@ struct CampaignResult {
   int simulations = 0;                  ///< run now (not from the log)
   int from_log = 0;                     ///< taken from the log
   int failures = 0;                     ///< failed evaluations among the points
+  /// Tests rerun at a smaller dt after the time-step guard, over the points (log included),
+  /// and the points that had at least one.
+  int tests_rerun_dt = 0;
+  int points_with_dt_reruns = 0;
   int batches = 0;                      ///< batch calls
   double wall_time_s = 0.0;
   int cores = 0;                        ///< of the runner

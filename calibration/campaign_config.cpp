@@ -67,6 +67,10 @@ void read_suite_keys(TableReader t, BiaxialSuiteOptions& o) {
     if (!(*v >= 0.0)) t.fail("wall_friction", "must be >= 0");
     o.test.wall_friction = *v;
   }
+  if (auto v = t.maybe_integer("dt_retries")) {
+    if (*v < 0) t.fail("dt_retries", "must be >= 0");
+    o.test.dt_retries = static_cast<int>(*v);
+  }
   if (t.has("bond_after_confinement")) o.test.bond_after_confinement = t.boolean_or("bond_after_confinement", false);
 }
 

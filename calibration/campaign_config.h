@@ -28,6 +28,7 @@
 //   post_peak_stop = 0.7                    # [-] (0 = run to max_strain)
 //   dt = 0.05                               # [s]
 //   wall_friction = 0.0                     # [-]
+//   dt_retries = 2                          # reruns of a test at 0.7 x dt after the time-step guard
 //   bond_after_confinement = false
 //
 //   [method]                                # the search (calibration/campaign.h lists them)

@@ -86,6 +86,10 @@ std::string report_md(const CampaignConfig& c, const CampaignResult& r, const Ca
   s << "- simulations: " << r.points << " (" << r.simulations << " run now, " << r.from_log
     << " from the log, " << r.failures << " failed), " << r.batches << " batches, wall time "
     << std::round(r.wall_time_s) << " s on " << r.cores << " cores" << (info.mpi_ranks > 1 ? " over " + std::to_string(info.mpi_ranks) + " MPI ranks" : "") << "\n";
+  if (r.tests_rerun_dt > 0)
+    s << "- time-step guard: " << r.tests_rerun_dt << " test" << (r.tests_rerun_dt == 1 ? "" : "s") << " in "
+      << r.points_with_dt_reruns << " simulation" << (r.points_with_dt_reruns == 1 ? "" : "s")
+      << " rerun at a smaller dt (evaluations.csv: \"dt reruns\" in the message)\n";
   s << "- suite: profile " << c.profile << ", pressures";
   for (double p : c.suite.confining_pressures) s << " " << p / 1e6;
   s << " MPa, seeds";
@@ -163,6 +167,8 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
   j["simulations_run"] = r.simulations;
   j["from_log"] = r.from_log;
   j["failures"] = r.failures;
+  j["tests_rerun_at_smaller_dt"] = r.tests_rerun_dt;
+  j["simulations_with_dt_reruns"] = r.points_with_dt_reruns;
   j["batches"] = r.batches;
   j["wall_time_s"] = r.wall_time_s;
   j["cores"] = r.cores;

@@ -120,10 +120,22 @@ void EvaluationLog::read_back() {
     r.objective = parse_number(cells[k++], where);
     r.wall_time_s = parse_number(cells[k++], where);
     r.message = cells[k++];
+    r.dt_reruns = dt_reruns_in_message(r.message);
     records_.push_back(std::move(r));
   }
   if (!header_seen && number_of_line > 0)
     throw std::runtime_error(file_.string() + ": no header line (expected '" + header() + "')");
+}
+
+int dt_reruns_in_message(const std::string& message) {
+  static const std::string key = "dt reruns: ";
+  const std::size_t at = message.rfind(key);
+  if (at == std::string::npos) return 0;
+  try {
+    return std::stoi(message.substr(at + key.size()));
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 std::optional<EvaluationRecord> EvaluationLog::find(const std::vector<double>& parameters) const {

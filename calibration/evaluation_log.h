@@ -9,7 +9,8 @@
 //   objective[-],wall_time_s[s],message
 // Numbers are written in their shortest round-trip form, so a value read back is the value
 // written, bit for bit: a point is "the same" when every parameter is equal exactly. The
-// message has its commas and line breaks replaced (it is the last column, never quoted).
+// message has its commas and line breaks replaced (it is the last column, never quoted); it
+// ends with "dt reruns: N" when N tests of the evaluation were rerun at a smaller dt.
 // A last line without its line break (the process died while writing it) is ignored when the
 // log is read back.
 //
@@ -34,7 +35,13 @@ struct EvaluationRecord {
   double objective = 0.0;           ///< [-] sum of squared residuals (NaN when failed)
   double wall_time_s = 0.0;         ///< [s]
   std::string message;
+  /// Tests of this evaluation rerun at a smaller dt after the time-step guard. Not a column:
+  /// the message carries it as "dt reruns: N" (dt_reruns_in_message reads it back).
+  int dt_reruns = 0;
 };
+
+/// N of a "dt reruns: N" in an evaluation's message; 0 when there is none.
+int dt_reruns_in_message(const std::string& message);
 
 /// Column names: the parameter and observable names with their units, e.g.
 /// {"bonds.tensile_strength", "Pa"}.

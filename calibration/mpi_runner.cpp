@@ -85,6 +85,7 @@ std::string pack(int index, const EvaluationRecord& r) {
   w.put(r.objective);
   w.put(r.wall_time_s);
   w.put(r.message);
+  w.put(static_cast<int32_t>(r.dt_reruns));
   return w.bytes();
 }
 
@@ -100,6 +101,7 @@ std::pair<int, EvaluationRecord> unpack(const std::string& bytes) {
   r.objective = rd.get<double>();
   r.wall_time_s = rd.get<double>();
   r.message = rd.get_string();
+  r.dt_reruns = rd.get<int32_t>();
   return out;
 }
 

@@ -63,6 +63,7 @@ EvaluationRecord SuiteObjective::simulate(const std::vector<double>& values, int
       finite = finite && std::isfinite(x);
       sum += x * x;
     }
+    r.dt_reruns = s.tests_rerun_dt;
     if (!s.ok()) {
       r.status = to_string(s.status);
       r.message = s.message;
@@ -77,6 +78,8 @@ EvaluationRecord SuiteObjective::simulate(const std::vector<double>& values, int
     r.status = "error";
     r.message = e.what();
   }
+  if (r.dt_reruns > 0)
+    r.message += (r.message.empty() ? "" : "; ") + std::string("dt reruns: ") + std::to_string(r.dt_reruns);
   return r;
 }
 

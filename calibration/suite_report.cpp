@@ -66,6 +66,8 @@ ojson test_json(const SuiteTest& t) {
                {"dt_s", s.dt_s},
                {"dt_critical_s", s.dt_critical_s},
                {"max_dt_ratio", s.max_dt_ratio},
+               {"dt_reruns", s.dt_reruns},
+               {"dt_requested_s", s.dt_requested_s},
                {"threads", s.threads},
                {"wall_time_s", s.total_time_s},
                {"particle_steps_per_second", s.particle_steps_per_second},
@@ -91,6 +93,9 @@ ojson options_json(const BiaxialSuiteOptions& o) {
                  {"bond_after_confinement", t.bond_after_confinement},
                  {"boundary", biaxial::to_string(t.boundary)},
                  {"servo_tolerance", t.servo_tolerance},
+                 {"max_dt_ratio", t.max_dt_ratio},
+                 {"dt_retries", t.dt_retries},
+                 {"dt_retry_factor", t.dt_retry_factor},
                  {"threads", t.threads}}},
                {"jobs", o.jobs}};
   // The membrane's options only with the membrane, so that a rigid test's summary keeps its keys.
@@ -222,6 +227,7 @@ nlohmann::ordered_json suite_summary_json(const BiaxialSuiteResult& r, const Bia
                       {"test_time_s", r.test_time_s},
                       {"tests_run", r.tests_run},
                       {"tests_converged", r.tests_converged},
+                      {"tests_rerun_at_smaller_dt", r.tests_rerun_dt},
                       {"jobs", r.jobs},
                       {"worst_servo_deviation", r.worst_servo_deviation}};
   return j;
@@ -280,6 +286,9 @@ std::string suite_table(const BiaxialSuiteResult& r) {
                 r.tests_converged, r.tests_run, 100.0 * r.worst_servo_deviation, r.wall_time_s, r.test_time_s,
                 r.jobs);
   out << line;
+  if (r.tests_rerun_dt > 0)
+    out << r.tests_rerun_dt << " test" << (r.tests_rerun_dt == 1 ? " was" : "s were")
+        << " rerun at a smaller dt after the time-step guard (summary.json: tests[].dt_reruns, dt_s)\n";
   return out.str();
 }
 

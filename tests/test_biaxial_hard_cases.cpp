@@ -26,8 +26,9 @@
 //     at 2e-5 /s the same specimen is stopped at the 10 % abort limit. The 2 km x 4 km
 //     specimen converges ([slow]);
 //   - at 200 MPa the contacts stiffen during the loading until dt = 0.05 s exceeds
-//     max_dt_ratio x the critical step: the test stops (kUnstable, "time step too large");
-//     at dt = 0.025 s it converges ([slow]);
+//     max_dt_ratio x the critical step: without reruns (dt_retries = 0) the test stops
+//     (kUnstable, "time step too large"); by default it is rerun at 0.7 x dt and converges
+//     ([slow]);
 //   - at 200 MPa the Hertz overlaps are large: the confinement shortens the box by 12.5 %,
 //     as a Hertz chain predicts (mean overlap about 0.26 radius; the disc area exceeds the
 //     box area). The run converges and does not flag it: the summary has no overlap field;
@@ -494,19 +495,29 @@ TEST_CASE("hard cases: 0.1 and 200 MPa on a 2 km x 4 km specimen at the prototyp
   check_sane(low, o);
   o.confining_pressure = 200e6;
   // At the paper's dt = 0.05 s the contacts at 200 MPa stiffen past max_dt_ratio during the
-  // loading (peaks 4 % off against dt = 0.025 s on the default specimen): the test must stop
-  // and say so, then run at a smaller dt.
-  const BiaxialResult too_coarse = run_biaxial_test(m, s, o);
+  // loading (peaks 4 % off against dt = 0.025 s on the default specimen): without reruns the
+  // test must stop and say so; by default it is rerun from the start at 0.7 x dt and
+  // converges, and the summary says so.
+  BiaxialOptions no_rerun = o;
+  no_rerun.dt_retries = 0;
+  const BiaxialResult too_coarse = run_biaxial_test(m, s, no_rerun);
   INFO(too_coarse.summary.BriefReport());
   CHECK(too_coarse.summary.termination == BiaxialSummary::kUnstable);
+  CHECK(too_coarse.summary.dt_guard);
+  CHECK(too_coarse.summary.dt_reruns == 0);
   CHECK(contains(too_coarse.summary.message, "time step too large"));
   CHECK(too_coarse.summary.max_dt_ratio > o.max_dt_ratio);
   check_sane(too_coarse, o);
-  o.dt = 0.025;
   const BiaxialResult high = run_biaxial_test(m, s, o);
   INFO(high.summary.BriefReport());
   REQUIRE(high.summary.termination == BiaxialSummary::kConverged);
-  CHECK(high.summary.max_dt_ratio < 1.0);
+  CHECK(high.summary.dt_reruns >= 1);
+  CHECK(high.summary.dt_requested_s == 0.05);
+  CHECK(high.summary.dt_s == Approx(0.05 * std::pow(0.7, high.summary.dt_reruns)));
+  CHECK(contains(high.summary.message, "rerun"));
+  CHECK(contains(high.summary.message, "time step too large"));
+  CHECK(high.summary.max_dt_ratio <= o.max_dt_ratio);
+  CHECK(high.summary.total_time_s > too_coarse.summary.total_time_s);  // includes the stopped run
   check_sane(high, o);
   // Brittle at 0.1 MPa (a peak, then softening), ductile at 200 MPa (a later, higher peak).
   CHECK(low.peak_deviator > 10e6);

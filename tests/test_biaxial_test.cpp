@@ -195,6 +195,47 @@ TEST_CASE("with gravity the platens differ by the specimen's weight", "[biaxial]
   CHECK(bad.summary.message.find("gravity") != std::string::npos);
 }
 
+// The time-step guard and its reruns: the limit is set to 0.85 x the worst dt / critical
+// ratio of a reference run, so that dt = 0.05 s trips it and 0.7 x dt passes.
+TEST_CASE("a test stopped by the time-step guard is rerun at a smaller dt", "[biaxial]") {
+  BiaxialOptions o = quick_options();
+  o.max_axial_strain = 0.01;
+  const BiaxialResult reference = run_biaxial_test(paper_material(), small_specimen(), o);
+  REQUIRE(reference.ok());
+  CHECK(reference.summary.dt_reruns == 0);
+  CHECK_FALSE(reference.summary.dt_guard);
+  o.max_dt_ratio = 0.85 * reference.summary.max_dt_ratio;
+
+  BiaxialOptions off = o;
+  off.dt_retries = 0;
+  const BiaxialResult stopped = run_biaxial_test(paper_material(), small_specimen(), off);
+  INFO(stopped.summary.BriefReport());
+  CHECK(stopped.summary.termination == BiaxialSummary::kUnstable);
+  CHECK(stopped.summary.dt_guard);
+  CHECK(stopped.summary.dt_reruns == 0);
+  CHECK(stopped.summary.message.find("time step too large") != std::string::npos);
+
+  const BiaxialResult rerun = run_biaxial_test(paper_material(), small_specimen(), o);
+  INFO(rerun.summary.BriefReport());
+  REQUIRE(rerun.ok());
+  CHECK(rerun.summary.dt_reruns == 1);
+  CHECK(rerun.summary.dt_requested_s == 0.05);
+  CHECK(rerun.summary.dt_s == Approx(0.035));
+  CHECK_FALSE(rerun.summary.dt_guard);
+  CHECK(rerun.summary.message.find("rerun 1 time") != std::string::npos);
+  CHECK(rerun.summary.max_dt_ratio <= o.max_dt_ratio);
+  // The rerun is the run at dt = 0.035 s, bitwise.
+  BiaxialOptions direct = off;
+  direct.dt = 0.05 * 0.7;  // as the rerun computes it (0.034999999999999996 s)
+  const BiaxialResult at_035 = run_biaxial_test(paper_material(), small_specimen(), direct);
+  REQUIRE(at_035.rows.size() == rerun.rows.size());
+  CHECK(at_035.peak_deviator == rerun.peak_deviator);
+
+  o.dt_retry_factor = 1.0;
+  CHECK(run_biaxial_test(paper_material(), small_specimen(), o).summary.termination ==
+        BiaxialSummary::kInvalidInput);
+}
+
 TEST_CASE("bad biaxial input is reported in the summary, never thrown", "[biaxial]") {
   BiaxialOptions o = quick_options();
   o.confining_pressure = -1.0;

@@ -91,3 +91,24 @@ TEST_CASE("a half-written last line is dropped; a foreign or broken log is refus
   CHECK_THROWS_WITH(EvaluationLog(file, kParameters, kObservables, true),
                     Catch::Contains("evaluations.csv:") && Catch::Contains("values, the header has"));
 }
+
+TEST_CASE("the dt reruns of an evaluation survive the log", "[calibration]") {
+  using demcal::calibration::dt_reruns_in_message;
+  CHECK(dt_reruns_in_message("") == 0);
+  CHECK(dt_reruns_in_message("reached axial strain 0.2") == 0);
+  CHECK(dt_reruns_in_message("dt reruns: 3") == 3);
+  CHECK(dt_reruns_in_message("1 of 5 tests did not converge; dt reruns: 12") == 12);
+  CHECK(dt_reruns_in_message("dt reruns: x") == 0);
+  const auto dir = demcal::testing::scene_tmp_dir("eval_log_dt");
+  const auto file = dir / "evaluations.csv";
+  {
+    EvaluationLog log(file, kParameters, kObservables, false);
+    EvaluationRecord r = record(1e7, 0.3, 10.4e6, 18.5);
+    r.message = "dt reruns: 2";
+    r.dt_reruns = 2;
+    log.append(r);
+  }
+  EvaluationLog back(file, kParameters, kObservables, true);
+  REQUIRE(back.records().size() == 1);
+  CHECK(back.records()[0].dt_reruns == 2);
+}

@@ -310,6 +310,66 @@ TEST_CASE("UCS: the same seed gives identical results; jobs 1 and 2 agree", "[la
   }
 }
 
+TEST_CASE("rerun_at_dt_guard reruns while the time-step guard stops a test", "[lab]") {
+  std::vector<double> scales;
+  // A fake test that passes its guard from dt x 0.5 on.
+  auto attempt = [&](double scale) {
+    scales.push_back(scale);
+    LabResult r;
+    r.seconds = 1.0;
+    if (scale > 0.5) {
+      r.status = LabResult::kUnstable;
+      r.dt_guard = true;
+      r.message = "time step too large";
+    } else {
+      r.status = LabResult::kOk;
+      r.message = "done";
+    }
+    return r;
+  };
+  LabResult r = demcal::lab::rerun_at_dt_guard(attempt, 2, 0.7);
+  CHECK(scales == std::vector<double>{1.0, 0.7, 0.7 * 0.7});
+  CHECK(r.ok());
+  CHECK(r.run.at("dt_reruns").value == 2.0);
+  CHECK(r.run.at("dt_scale").value == Approx(0.49));
+  CHECK(r.seconds == 3.0);
+  CHECK(r.message.find("rerun 2 times") != std::string::npos);
+  CHECK(r.message.find("then: done") != std::string::npos);
+  scales.clear();
+  r = demcal::lab::rerun_at_dt_guard(attempt, 1, 0.7);
+  CHECK(scales.size() == 2);
+  CHECK(r.status == LabResult::kUnstable);
+  CHECK(r.dt_guard);
+  scales.clear();
+  r = demcal::lab::rerun_at_dt_guard(attempt, 0, 0.7);
+  CHECK(scales.size() == 1);
+  CHECK(r.run.at("dt_reruns").value == 0.0);
+  CHECK(r.run.count("dt_scale") == 0);
+}
+
+// The limit at 0.85 x the worst dt / critical ratio of the small UCS test: dt = 0.05 s trips
+// the guard, 0.7 x dt does not.
+TEST_CASE("a UCS test stopped by the time-step guard is rerun at a smaller dt", "[lab][ucs]") {
+  const LabResult& reference = small_result();
+  REQUIRE(reference.ok());
+  CHECK(reference.run.at("dt_reruns").value == 0.0);
+  UcsOptions o = small_ucs();
+  o.max_dt_ratio = 0.85 * reference.run.at("max_dt_ratio").value;
+  UcsOptions off = o;
+  off.dt_retries = 0;
+  const LabResult stopped = run_ucs_test(paper_material(), off, 1);
+  INFO(stopped.message);
+  CHECK(stopped.status == LabResult::kUnstable);
+  CHECK(stopped.dt_guard);
+  const LabResult rerun = run_ucs_test(paper_material(), o, 1);
+  INFO(rerun.message);
+  REQUIRE(rerun.ok());
+  CHECK(rerun.run.at("dt_reruns").value == 1.0);
+  CHECK(rerun.run.at("dt_scale").value == Approx(0.7));
+  CHECK(rerun.message.find("rerun 1 time") != std::string::npos);
+  CHECK(rerun.properties.at("ucs").value > 0.0);
+}
+
 TEST_CASE("UCS hard cases end cleanly: zero strength, extreme stiffness, a tiny specimen, limits",
           "[lab][ucs]") {
   const DemMaterial paper = paper_material();

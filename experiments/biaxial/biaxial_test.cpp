@@ -134,6 +134,8 @@ bool BiaxialOptions::IsValid(std::string* error) const {
   if (!(post_peak_stop_fraction >= 0.0 && post_peak_stop_fraction < 1.0))
     return fail("post_peak_stop_fraction must be in [0, 1) (0 = off)");
   if (!(max_dt_ratio > 0.0)) return fail("max_dt_ratio must be > 0");
+  if (dt_retries < 0) return fail("dt_retries must be >= 0");
+  if (!(dt_retry_factor > 0.0 && dt_retry_factor < 1.0)) return fail("dt_retry_factor must be in (0, 1)");
   if (!(post_peak_min_strain >= 0.0 && post_peak_min_strain < 1.0))
     return fail("post_peak_min_strain must be in [0, 1)");
   if (output_every < 1) return fail("output_every must be >= 1 [steps]");
@@ -179,8 +181,11 @@ double stress_thickness(const DemMaterial& material, const Specimen& specimen) {
   return packing_thickness(specimen.radii(), specimen.packing);
 }
 
-BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& specimen,
-                               const BiaxialOptions& o) {
+namespace {
+
+// One run at the options' dt (run_biaxial_test adds the reruns at the time-step guard).
+BiaxialResult run_biaxial_test_once(const DemMaterial& material, const Specimen& specimen,
+                                    const BiaxialOptions& o) {
   const auto t_start = Clock::now();
   BiaxialResult r;
   BiaxialSummary& sum = r.summary;
@@ -376,7 +381,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
 
     if (membrane_boundary) {
       const double spring_step = membrane.spring_critical_time_step(world, sigma3, t);
-      if (!(dt < spring_step))
+      sum.dt_guard = !(dt < spring_step);
+      if (sum.dt_guard)
         return finish(BiaxialSummary::kUnstable,
                       format("time step too large for the membrane: dt = %.4g s, the chain springs "
                              "oscillate with sqrt(m / 2 k_c) = %.4g s; lower the membrane stiffness "
@@ -453,7 +459,8 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
     const auto t_load = Clock::now();
     sum.dt_critical_s = world.critical_time_step();
     sum.max_dt_ratio = dt / sum.dt_critical_s;
-    if (sum.max_dt_ratio > o.max_dt_ratio)
+    sum.dt_guard = sum.max_dt_ratio > o.max_dt_ratio;
+    if (sum.dt_guard)
       return finish(BiaxialSummary::kUnstable,
                     format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at the "
                            "start of the loading (limit max_dt_ratio = %.3g); use a smaller dt",
@@ -619,6 +626,7 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
         sum.max_dt_ratio = std::max(sum.max_dt_ratio, ratio);
         if (ratio > o.max_dt_ratio) {
           end = BiaxialSummary::kUnstable;
+          sum.dt_guard = true;
           end_message = format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at "
                                "axial strain %.4g (limit max_dt_ratio = %.3g; beyond it the peaks are "
                                "wrong without any visible instability); use a smaller dt",
@@ -643,6 +651,40 @@ BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& spec
   } catch (const std::exception& e) {
     return finish(BiaxialSummary::kInvalidInput, std::string("the test could not be set up: ") + e.what());
   }
+}
+
+}  // namespace
+
+BiaxialResult run_biaxial_test(const DemMaterial& material, const Specimen& specimen,
+                               const BiaxialOptions& options) {
+  BiaxialOptions o = options;
+  BiaxialResult r = run_biaxial_test_once(material, specimen, o);
+  const double requested = r.summary.dt_s;
+  double earlier_time = 0.0;
+  std::string history;
+  int reruns = 0;
+  while (r.summary.dt_guard && reruns < options.dt_retries) {
+    // From the start, with a smaller step (dt = 0: a smaller safety factor).
+    if (o.dt > 0.0) {
+      o.dt *= options.dt_retry_factor;
+    } else {
+      o.dt_safety *= options.dt_retry_factor;
+    }
+    history += format("%sdt = %.4g s stopped: %s", history.empty() ? "" : "; ", r.summary.dt_s,
+                      r.summary.message.c_str());
+    earlier_time += r.summary.total_time_s;
+    ++reruns;
+    r = run_biaxial_test_once(material, specimen, o);
+  }
+  r.summary.dt_reruns = reruns;
+  r.summary.dt_requested_s = requested;
+  r.summary.total_time_s += earlier_time;
+  if (reruns > 0)
+    r.summary.message = format("rerun %d time%s at a smaller dt after the time-step guard (%s); at dt = "
+                               "%.4g s: %s",
+                               reruns, reruns == 1 ? "" : "s", history.c_str(), r.summary.dt_s,
+                               r.summary.message.c_str());
+  return r;
 }
 
 void write_biaxial_csv(const BiaxialResult& r, std::ostream& out) {

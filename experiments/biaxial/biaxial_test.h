@@ -63,7 +63,10 @@
 //   kServoFailed: the confinement did not settle within max_confinement_steps, or sigma_3
 //     deviated by more than servo_abort_deviation (the run stops), or the worst deviation of
 //     a complete run exceeded servo_tolerance (the curve is complete but not valid);
-//   kUnstable: the World went unstable or lost a particle (message from the World);
+//   kUnstable: the World went unstable or lost a particle (message from the World), or dt
+//     exceeded max_dt_ratio x the critical step after dt_retries reruns at smaller steps
+//     (a test stopped by that guard is first rerun from the start at dt x dt_retry_factor;
+//     the summary counts the reruns);
 //   kMaxSteps: options.max_steps reached before the end of the loading;
 //   kInvalidInput: invalid options, material or specimen (nothing was run).
 #pragma once
@@ -105,6 +108,13 @@ struct BiaxialOptions {
   /// those at dt = 0.025 s within 1 %. The estimate is conservative, so ratios above 1 are
   /// stable; the paper's dt = 0.05 s stays below 1.3 up to 200 MPa at the start of loading.
   double max_dt_ratio = 1.3;
+  /// Reruns of a test that the time-step guard stopped (max_dt_ratio exceeded at the start of
+  /// or during the loading, or the membrane's spring step), each from the start with dt (with
+  /// dt = 0: dt_safety) times dt_retry_factor. The summary records them (dt_reruns, the dt
+  /// asked for, the message of each stop); total_time_s includes them. 0 = off: the test
+  /// ends kUnstable at the guard, as before. Default 2 (down to 0.49 dt).
+  int dt_retries = 2;
+  double dt_retry_factor = 0.7;        ///< [-], in (0, 1)
   /// OpenMP threads; 0 = the OpenMP default. Default 1: a specimen of a few thousand
   /// particles runs no faster on two threads (measured), so a calibration gains more from
   /// running tests side by side, one thread each.
@@ -186,6 +196,9 @@ struct BiaxialSummary {
   double dt_s = 0.0;
   double dt_critical_s = 0.0;          ///< World::critical_time_step() at the start of loading
   double max_dt_ratio = 0.0;           ///< largest dt / critical step seen during the loading [-]
+  bool dt_guard = false;               ///< this run ended at the time-step guard
+  int dt_reruns = 0;                   ///< reruns at a smaller dt (BiaxialOptions::dt_retries)
+  double dt_requested_s = 0.0;         ///< dt of the first run [s] (dt_s: of the last)
   double thickness_m = 0.0;            ///< stress thickness t
   double setup_time_s = 0.0;           ///< World, bonds
   double confinement_time_s = 0.0;

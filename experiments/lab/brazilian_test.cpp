@@ -87,6 +87,8 @@ bool BrazilianOptions::IsValid(std::string* error) const {
     return fail("crack_band_half_width must be in (0, 0.5]");
   if (!positive(dt)) return fail("dt must be > 0 [s]");
   if (!positive(max_dt_ratio)) return fail("max_dt_ratio must be > 0");
+  if (dt_retries < 0) return fail("dt_retries must be >= 0");
+  if (!(dt_retry_factor > 0.0 && dt_retry_factor < 1.0)) return fail("dt_retry_factor must be in (0, 1)");
   if (averaging_steps < 1) return fail("averaging_steps must be >= 1");
   if (!(wall_friction >= 0.0) || !std::isfinite(wall_friction)) return fail("wall_friction must be >= 0");
   if (max_steps < 0) return fail("max_steps must be >= 0 (0 = no limit)");
@@ -115,6 +117,8 @@ std::map<std::string, Property> describe(const BrazilianOptions& o) {
       {"crack_band_half_width", {o.crack_band_half_width, "-", "half width of the central band / D0"}},
       {"dt", {o.dt, "s", "time step of the test"}},
       {"max_dt_ratio", {o.max_dt_ratio, "-", "largest dt / critical time step"}},
+      {"dt_retries", {static_cast<double>(o.dt_retries), "-", "reruns at dt x dt_retry_factor after the time-step guard"}},
+      {"dt_retry_factor", {o.dt_retry_factor, "-", "dt factor of each rerun"}},
       {"averaging_steps", {static_cast<double>(o.averaging_steps), "steps", "steps per curve row"}},
       {"wall_friction", {o.wall_friction, "-", "platen friction"}},
       {"max_steps", {static_cast<double>(o.max_steps), "steps", "relaxation + loading step limit (0 = none)"}},
@@ -207,11 +211,13 @@ LabResult run_brazilian_test(const DemMaterial& material, const biaxial::Specime
     {
       const double critical = world.critical_time_step();
       r.run["dt_critical_bonded"] = {critical, "s", "critical time step estimate right after the bonding"};
-      if (o.dt / critical > o.max_dt_ratio)
+      if (o.dt / critical > o.max_dt_ratio) {
+        r.dt_guard = true;
         return finish(LabResult::kUnstable,
                       format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s of the bonded "
                              "specimen (limit max_dt_ratio = %.3g); use a smaller dt",
                              o.dt, o.dt / critical, critical, o.max_dt_ratio));
+      }
     }
     // 4. Relaxation.
     const Relaxation rel = relax_between_platens(world, o.seating, 2.0 * cut_radius, t, o.dt, o.max_steps);
@@ -238,11 +244,13 @@ LabResult run_brazilian_test(const DemMaterial& material, const biaxial::Specime
     const double critical = world.critical_time_step();
     double worst_ratio = o.dt / critical;
     r.run["dt_critical"] = {critical, "s", "critical time step estimate at the start of loading"};
-    if (worst_ratio > o.max_dt_ratio)
+    if (worst_ratio > o.max_dt_ratio) {
+      r.dt_guard = true;
       return finish(LabResult::kUnstable,
                     format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at the start of "
                            "the loading (limit max_dt_ratio = %.3g); use a smaller dt",
                            o.dt, worst_ratio, critical, o.max_dt_ratio));
+    }
     double centroid_x = 0.0;
     for (int i = 0; i < world.num_particles(); ++i)
       if (world.active(i)) centroid_x += world.positions()[i].x;
@@ -328,6 +336,7 @@ LabResult run_brazilian_test(const DemMaterial& material, const biaxial::Specime
         if (o.dt / c > o.max_dt_ratio) {
           stepping_time += scene::seconds_since(load_start);
           r.run["max_dt_ratio"] = {worst_ratio, "-", "largest dt / critical step of the loading"};
+          r.dt_guard = true;
           return finish(LabResult::kUnstable,
                         format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at platen "
                                "displacement %.4g m (limit max_dt_ratio = %.3g); use a smaller dt",
@@ -383,7 +392,13 @@ LabResult run_brazilian_test(const DemMaterial& material, const BrazilianOptions
   so.seed = seed;
   so.threads = options.threads;
   const biaxial::Specimen square = biaxial::build_specimen(material, so);
-  LabResult r = run_brazilian_test(material, square, options);
+  LabResult r = rerun_at_dt_guard(
+      [&](double dt_scale) {
+        BrazilianOptions o = options;
+        o.dt *= dt_scale;
+        return run_brazilian_test(material, square, o);
+      },
+      options.dt_retries, options.dt_retry_factor);
   r.seed = seed;
   if (square.status == biaxial::Specimen::kInvalidInput) r.status = LabResult::kInvalidInput;
   r.seconds = scene::seconds_since(start);

@@ -76,6 +76,8 @@ struct BrazilianOptions {
   double crack_band_half_width = 0.1;   ///< of the central band, / D0 [-], in (0, 0.5]
   double dt = 0.05;                     ///< time step [s], > 0
   double max_dt_ratio = 1.3;            ///< as UcsOptions::max_dt_ratio [-]
+  int dt_retries = 2;                   ///< as UcsOptions::dt_retries
+  double dt_retry_factor = 0.7;         ///< as UcsOptions::dt_retry_factor [-]
   int averaging_steps = 100;            ///< steps per curve row [steps], >= 1
   double wall_friction = 0.0;           ///< platen friction [-], >= 0
   int64_t max_steps = 0;                ///< relaxation + loading steps; 0 = no limit

@@ -75,6 +75,31 @@ const char* to_string(LabResult::Status s) {
   return "unknown";
 }
 
+LabResult rerun_at_dt_guard(const std::function<LabResult(double dt_scale)>& attempt, int retries,
+                            double factor) {
+  double scale = 1.0, seconds = 0.0;
+  LabResult r = attempt(scale);
+  std::string history;
+  int reruns = 0;
+  while (r.dt_guard && reruns < retries) {
+    char head[64];
+    std::snprintf(head, sizeof head, "%sdt x %.3g stopped: ", history.empty() ? "" : "; ", scale);
+    history += head + r.message;
+    seconds += r.seconds;
+    scale *= factor;
+    ++reruns;
+    r = attempt(scale);
+  }
+  r.seconds += seconds;
+  r.run["dt_reruns"] = {static_cast<double>(reruns), "-", "reruns at a smaller dt after the time-step guard"};
+  if (reruns > 0) {
+    r.run["dt_scale"] = {scale, "-", "dt of the last run / the dt asked for"};
+    r.message = "rerun " + std::to_string(reruns) + " time" + (reruns == 1 ? "" : "s") +
+                " at a smaller dt after the time-step guard (" + history + "); then: " + r.message;
+  }
+  return r;
+}
+
 int severity(LabResult::Status s) {
   switch (s) {
     case LabResult::kOk: return 0;

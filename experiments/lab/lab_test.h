@@ -75,6 +75,9 @@ struct LabResult {
   /// Further tables (e.g. "breaks": every bond break with its position and mode, "particles":
   /// the final positions), written as curves/<test>_seed<N>_<name>.csv.
   std::map<std::string, Curve> tables;
+  /// The test stopped at its time-step guard (dt above max_dt_ratio x the critical step):
+  /// the status is kUnstable and rerun_at_dt_guard() may rerun it at a smaller dt.
+  bool dt_guard = false;
   int particles = 0;
   int64_t steps = 0;
   double seconds = 0.0;                    ///< wall-clock time of the test [s]
@@ -82,6 +85,14 @@ struct LabResult {
   bool ok() const { return status == kOk; }
 };
 const char* to_string(LabResult::Status s);
+
+/// Runs attempt(dt_scale) with dt_scale = 1, then, while the result stopped at its time-step
+/// guard (LabResult::dt_guard) and fewer than `retries` reruns were made, again with
+/// dt_scale x= factor. The result is the last attempt's, with run["dt_reruns"] (always set)
+/// and, after a rerun, run["dt_scale"] and the earlier stops in front of its message; its
+/// seconds include every attempt.
+LabResult rerun_at_dt_guard(const std::function<LabResult(double dt_scale)>& attempt, int retries,
+                            double factor);
 /// How bad a status is, for "the worst of the seeds": kOk 0 < kNotFinished < kUnstable <
 /// kSpecimenFailed < kInvalidInput 4.
 int severity(LabResult::Status s);

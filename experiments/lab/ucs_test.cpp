@@ -91,6 +91,8 @@ bool UcsOptions::IsValid(std::string* error) const {
   if (!seating.IsValid(&e)) return fail(e);
   if (!positive(dt)) return fail("dt must be > 0 [s]");
   if (!positive(max_dt_ratio)) return fail("max_dt_ratio must be > 0");
+  if (dt_retries < 0) return fail("dt_retries must be >= 0");
+  if (!(dt_retry_factor > 0.0 && dt_retry_factor < 1.0)) return fail("dt_retry_factor must be in (0, 1)");
   if (averaging_steps < 1) return fail("averaging_steps must be >= 1");
   if (!(modulus_fit_half_width > 0.0 && modulus_fit_half_width < 0.5))
     return fail("modulus_fit_half_width must be in (0, 0.5)");
@@ -122,6 +124,8 @@ std::map<std::string, Property> describe(const UcsOptions& o) {
       {"seating.max_gap_change", {o.seating.max_gap_change, "-", "largest relative platen gap change while relaxing"}},
       {"dt", {o.dt, "s", "time step of the test"}},
       {"max_dt_ratio", {o.max_dt_ratio, "-", "largest dt / critical time step"}},
+      {"dt_retries", {static_cast<double>(o.dt_retries), "-", "reruns at dt x dt_retry_factor after the time-step guard"}},
+      {"dt_retry_factor", {o.dt_retry_factor, "-", "dt factor of each rerun"}},
       {"averaging_steps", {static_cast<double>(o.averaging_steps), "steps", "steps per curve row"}},
       {"modulus_fit_half_width", {o.modulus_fit_half_width, "-", "E and nu fitted from (0.5 - w) to (0.5 + w) peak"}},
       {"crack_initiation_fraction", {o.crack_initiation_fraction, "-", "crack initiation at this fraction of the breaks at the peak"}},
@@ -199,11 +203,13 @@ LabResult run_ucs_test(const DemMaterial& material, const biaxial::Specimen& spe
     {
       const double critical = world.critical_time_step();
       r.run["dt_critical_bonded"] = {critical, "s", "critical time step estimate right after the bonding"};
-      if (o.dt / critical > o.max_dt_ratio)
+      if (o.dt / critical > o.max_dt_ratio) {
+        r.dt_guard = true;
         return finish(LabResult::kUnstable,
                       format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s of the bonded "
                              "specimen (limit max_dt_ratio = %.3g); use a smaller dt",
                              o.dt, o.dt / critical, critical, o.max_dt_ratio));
+      }
     }
     // 3. Relaxation.
     const Relaxation rel =
@@ -230,11 +236,13 @@ LabResult run_ucs_test(const DemMaterial& material, const biaxial::Specimen& spe
     const double critical = world.critical_time_step();
     double worst_ratio = o.dt / critical;
     r.run["dt_critical"] = {critical, "s", "critical time step estimate at the start of loading"};
-    if (worst_ratio > o.max_dt_ratio)
+    if (worst_ratio > o.max_dt_ratio) {
+      r.dt_guard = true;
       return finish(LabResult::kUnstable,
                     format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at the start of "
                            "the loading (limit max_dt_ratio = %.3g); use a smaller dt",
                            o.dt, worst_ratio, critical, o.max_dt_ratio));
+    }
     const Extent start_extent = active_extent(world);
     const double w0 = start_extent.right - start_extent.left;
     const double h0 = platen_gap(world);
@@ -324,6 +332,7 @@ LabResult run_ucs_test(const DemMaterial& material, const biaxial::Specimen& spe
         if (o.dt / c > o.max_dt_ratio) {
           stepping_time += scene::seconds_since(load_start);
           r.run["max_dt_ratio"] = {worst_ratio, "-", "largest dt / critical step of the loading"};
+          r.dt_guard = true;
           return finish(LabResult::kUnstable,
                         format("time step too large: dt = %.4g s is %.3g x the critical step %.4g s at axial "
                                "strain %.4g (limit max_dt_ratio = %.3g); use a smaller dt",
@@ -400,7 +409,13 @@ LabResult run_ucs_test(const DemMaterial& material, const UcsOptions& options, u
   so.seed = seed;
   so.threads = options.threads;
   const biaxial::Specimen specimen = biaxial::build_specimen(material, so);
-  LabResult r = run_ucs_test(material, specimen, options);
+  LabResult r = rerun_at_dt_guard(
+      [&](double dt_scale) {
+        UcsOptions o = options;
+        o.dt *= dt_scale;
+        return run_ucs_test(material, specimen, o);
+      },
+      options.dt_retries, options.dt_retry_factor);
   r.seed = seed;
   if (specimen.status == biaxial::Specimen::kInvalidInput) r.status = LabResult::kInvalidInput;
   r.seconds = scene::seconds_since(start);

@@ -53,7 +53,8 @@
 // Status: kOk when the post-peak stop was reached and every property is finite; kNotFinished
 // when max_axial_strain or max_steps came first (no peak) or a property could not be measured
 // (the message says which); kUnstable when the World went unstable, lost a particle, or the
-// time step exceeded max_dt_ratio x the critical step; kSpecimenFailed when the specimen
+// time step exceeded max_dt_ratio x the critical step after dt_retries reruns at smaller
+// steps (run["dt_reruns"] counts them); kSpecimenFailed when the specimen
 // could not be built or did not relax; kInvalidInput for invalid options or material, or a
 // specimen of fewer than min_particles particles (nothing run).
 #pragma once
@@ -85,6 +86,10 @@ struct UcsOptions {
   /// Largest dt / World::critical_time_step() allowed (checked at the start of the loading
   /// and every 1000 steps; beyond it kUnstable) [-]; as the biaxial test's (biaxial_test.h).
   double max_dt_ratio = 1.3;
+  /// Reruns of a test stopped by that guard, each from the relaxation on (same specimen) at
+  /// dt x dt_retry_factor (lab_test.h: rerun_at_dt_guard); 0 = off. Default 2.
+  int dt_retries = 2;
+  double dt_retry_factor = 0.7;         ///< [-], in (0, 1)
   int averaging_steps = 100;            ///< steps per curve row (mean of the row) [steps], >= 1
   double modulus_fit_half_width = 0.1;  ///< w of the tangent fit, fraction of the peak [-], in (0, 0.5)
   double crack_initiation_fraction = 0.01;  ///< of the breaks at the peak [-], in (0, 1)
