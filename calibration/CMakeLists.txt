@@ -20,6 +20,7 @@ add_library(demcal_calibration STATIC
   suite_report.cpp
   surrogate.cpp
   targets.cpp
+  validation.cpp
 )
 target_include_directories(demcal_calibration
   PUBLIC ${CMAKE_SOURCE_DIR}

@@ -318,6 +318,20 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
                 " without hitting every target: the closest point is reported (" + method_message + ")";
     r.diagnosis = diagnose(c, r, tracker.successes());
   }
+  // The calibrated material on fresh specimens (on this process's cores; with MPI on rank 0).
+  if (!c.validation.seeds.empty()) {
+    if (o.progress) o.progress("validation of the calibrated material on " + std::to_string(c.validation.seeds.size()) +
+                               " fresh seeds ...");
+    r.validation = validate(f.material(r.best.parameters), c.suite, c.targets, c.validation.seeds, local.cores());
+    if (o.progress) {
+      std::string line = "validation: " + r.validation.status + ",";
+      for (const TargetValidation& t : r.validation.targets)
+        line += " " + t.observable + " " + fmt(t.spread.mean) + " +- " + fmt(t.spread.std_error) + " (target " +
+                fmt(t.target) + (t.within_known && t.within_two_stderr ? ", within 2 s.e.)" : ", NOT within 2 s.e.)");
+      o.progress(line);
+    }
+  }
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
 

@@ -14,6 +14,8 @@
 // so they ask for the same points again) and the campaign goes on where it stopped.
 #pragma once
 
+#include "calibration/validation.h"
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -66,6 +68,9 @@ struct CampaignResult {
   double wall_time_s = 0.0;
   int cores = 0;                        ///< of the runner
   std::vector<CampaignStep> history;
+  /// The calibrated (best) material on the fresh seeds of [validation] (validation.h); not
+  /// run when there is no best point or no seed.
+  ValidationResult validation;
   bool hit() const { return status == kHit; }
 };
 

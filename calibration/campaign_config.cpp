@@ -74,6 +74,21 @@ void read_suite_keys(TableReader t, BiaxialSuiteOptions& o) {
   if (t.has("bond_after_confinement")) o.test.bond_after_confinement = t.boolean_or("bond_after_confinement", false);
 }
 
+/// [validation]: seeds (may be empty: no validation), none of them a search seed.
+void read_validation_keys(TableReader t, ValidationSettings& v, const std::vector<uint64_t>& search_seeds) {
+  if (!t.has("seeds")) return;
+  const std::vector<int64_t> s = t.integers_or("seeds", {});
+  v.seeds.clear();
+  for (int64_t x : s) {
+    if (x < 0) t.fail("seeds", "seeds must be >= 0");
+    const uint64_t u = static_cast<uint64_t>(x);
+    if (std::find(v.seeds.begin(), v.seeds.end(), u) != v.seeds.end()) t.fail("seeds", "a seed is listed twice");
+    if (std::find(search_seeds.begin(), search_seeds.end(), u) != search_seeds.end())
+      t.fail("seeds", "seed " + std::to_string(u) + " is a search seed ([suite] seeds): validation needs fresh specimens");
+    v.seeds.push_back(u);
+  }
+}
+
 void read_method_keys(TableReader t, MethodSettings& m) {
   if (t.has("name")) m.name = t.choice("name", campaign_method_names());
   if (auto v = t.maybe_integer("max_evaluations")) {
@@ -172,10 +187,11 @@ CampaignConfig read_campaign_config(const std::filesystem::path& file, bool quic
   // Suite: the profile (the quick preset may name another), then the overrides.
   std::optional<TableReader> suite = root.maybe_table("suite");
   std::optional<TableReader> qt = root.maybe_table("quick");
-  std::optional<TableReader> qsuite, qmethod;
+  std::optional<TableReader> qsuite, qmethod, qvalidation;
   if (qt) {
     qsuite = qt->maybe_table("suite");
     qmethod = qt->maybe_table("method");
+    qvalidation = qt->maybe_table("validation");
   }
   const std::vector<std::string> profiles = {"fast", "paper"};
   std::string profile = suite ? suite->choice_or("profile", "fast", profiles) : "fast";
@@ -199,6 +215,20 @@ CampaignConfig read_campaign_config(const std::filesystem::path& file, bool quic
   MethodSettings quick_method = method;
   if (qmethod) read_method_keys(*qmethod, quick_method);
   c.method = quick ? quick_method : method;
+
+  // Validation seeds, checked against the search seeds of the suite they go with.
+  ValidationSettings validation;
+  const std::optional<TableReader> vt = root.maybe_table("validation");
+  if (vt) read_validation_keys(*vt, validation, full.seeds);
+  ValidationSettings quick_validation = validation;
+  if (vt) read_validation_keys(*vt, quick_validation, reduced.seeds);
+  if (qvalidation) read_validation_keys(*qvalidation, quick_validation, reduced.seeds);
+  for (uint64_t x : (quick ? quick_validation : validation).seeds)
+    if (std::find(c.suite.seeds.begin(), c.suite.seeds.end(), x) != c.suite.seeds.end())
+      (vt ? *vt : root).fail(vt ? "seeds" : "validation",
+                             "validation seed " + std::to_string(x) +
+                                 " is a search seed ([suite] seeds): give [validation] seeds that are not");
+  c.validation = quick ? quick_validation : validation;
 
   if (std::optional<TableReader> st = root.maybe_table("sensitivity")) {
     c.sensitivity_observables = st->strings_or("observables", {});

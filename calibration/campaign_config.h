@@ -42,12 +42,17 @@
 //   levels = 4                              # sensitivity: OAT levels and Morris grid levels
 //   trajectories = 4                        # sensitivity: Morris trajectories
 //
+//   [validation]                            # the calibrated material on fresh specimens
+//   seeds = [101, 102, 103, 104, 105]       # default; [] = no validation; none a [suite] seed
+//                                           # (calibration/validation.h)
+//
 //   [sensitivity]                           # demcal sensitivity only (optional)
 //   observables = ["youngs_modulus"]        # observed besides the targets' (targets.h names)
 //
 //   [quick]                                 # the preset that --quick selects: any key of
-//   suite = { width = 4000.0, height = 8000.0 }   # [suite] and [method] given here
+//   suite = { width = 4000.0, height = 8000.0 }   # [suite], [method] and [validation] given here
 //   method = { max_evaluations = 12 }             # replaces the one above
+//   validation = { seeds = [101, 102, 103] }
 //
 // Reading is strict (experiments/scene/toml_reader.h): an unknown key, a missing value, a bad
 // number, a parameter that is not a material key or whose bounds are wrong, a start outside
@@ -65,6 +70,7 @@
 #include "calibration/biaxial_suite.h"
 #include "calibration/parameter_space.h"
 #include "calibration/targets.h"
+#include "calibration/validation.h"
 #include "experiments/material/dem_material.h"
 
 namespace demcal::calibration {
@@ -100,6 +106,7 @@ struct CampaignConfig {
   std::string profile = "fast";
   BiaxialSuiteOptions suite;            ///< jobs left automatic (the campaign sets it)
   MethodSettings method;
+  ValidationSettings validation;        ///< [validation] (the quick preset's with --quick)
   std::vector<std::string> sensitivity_observables;  ///< besides the targets' ([sensitivity])
   nlohmann::ordered_json resolved;      ///< every key with the value used, for the report
 };

@@ -116,6 +116,7 @@ std::string report_md(const CampaignConfig& c, const CampaignResult& r, const Ca
     s << "\n## Why the targets were not all reached\n\n";
     for (const auto& d : r.diagnosis) s << "- " << d << "\n";
   }
+  if (r.validation.run) s << "\n" << validation_markdown(r.validation, r.hit());
   s << "\n## Convergence\n\n![convergence](convergence.png)\n\n![path](path.png)\n\n";
   s << "Files: `calibrated_material.toml`, `evaluations.csv` (every simulation), `history.csv` "
        "(best so far), `summary.json`, `config.json`.\n";
@@ -177,6 +178,7 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
   for (int i : r.unmet) unmet.push_back(c.targets.targets[i].observable);
   j["unmet"] = unmet;
   j["diagnosis"] = r.diagnosis;
+  j["validation"] = validation_json(r.validation);
   j["hit_threshold"] = c.method.hit_threshold;
   j["suite"] = {{"profile", c.profile}, {"options", suite_options_json(c.suite)}};
   j["files"] = {{"calibrated_material", "calibrated_material.toml"},

@@ -65,6 +65,28 @@ double suite_observable(const BiaxialSuiteResult& r, const std::string& name) {
   return std::nan("");
 }
 
+std::vector<double> suite_seed_observables(const BiaxialSuiteResult& r, const std::string& name) {
+  std::vector<double> out;
+  const double p = peak_pressure_mpa(name);
+  for (const SuiteSeed& s : r.seeds) {
+    double v = std::nan("");
+    if (name == "cohesion") v = if_ok(s.envelopes.peak, s.envelopes.peak.cohesion);
+    else if (name == "friction_angle_deg") v = if_ok(s.envelopes.peak, s.envelopes.peak.friction_angle_deg);
+    else if (name == "residual_cohesion") v = if_ok(s.envelopes.residual, s.envelopes.residual.cohesion);
+    else if (name == "residual_friction_angle_deg")
+      v = if_ok(s.envelopes.residual, s.envelopes.residual.friction_angle_deg);
+    else if (name == "youngs_modulus") v = s.mean_youngs_modulus;
+    else if (name == "poisson_ratio") v = s.mean_poisson_ratio;
+    else if (std::isfinite(p)) {
+      for (const SuiteTest& t : r.tests)
+        if (t.seed == s.seed && t.result.ok() && std::abs(t.confining_pressure - p * 1e6) <= 1e-9 * p * 1e6)
+          v = t.result.peak_deviator;
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::vector<double> target_residuals(const TargetSet& targets, const BiaxialSuiteResult& result) {
   std::vector<double> r;
   for (const Target& t : targets.targets)

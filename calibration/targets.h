@@ -52,6 +52,10 @@ struct TargetSet {
 bool is_observable(const std::string& name, std::string* unit = nullptr);
 /// The observable of a suite result, NaN when the suite cannot give it.
 double suite_observable(const BiaxialSuiteResult& result, const std::string& name);
+/// The observable of each seed of the suite, in the order of its seeds (NaN where that seed
+/// did not measure it): cohesion and friction angles from the seed's own envelopes, E and nu
+/// its mean over the pressures, peak_deviator_<P>MPa its test at P.
+std::vector<double> suite_seed_observables(const BiaxialSuiteResult& result, const std::string& name);
 /// One residual per target (NaN where the observable is NaN).
 std::vector<double> target_residuals(const TargetSet& targets, const BiaxialSuiteResult& result);
 

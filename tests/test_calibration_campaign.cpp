@@ -37,7 +37,8 @@ std::string tiny_campaign(const std::string& targets, const std::string& method,
          "[[parameter]]\nname = \"contact.friction\"\nlower = 0.1\nupper = 1.0\n"
          "[suite]\nprofile = \"fast\"\npressures = [10e6, 20e6, 40e6]\n" + size +
          "strain_rate = 1.6e-4\n"
-         "[method]\nname = \"" + method + "\"\nmax_evaluations = " + std::to_string(budget) + "\n" + extra;
+         "[method]\nname = \"" + method + "\"\nmax_evaluations = " + std::to_string(budget) + "\n" + extra +
+         "[validation]\nseeds = [11, 12]\n";  // two fresh specimens (the default is five)
 }
 
 std::string targets_file(double c, double phi, double c_tol, double phi_tol) {
@@ -107,6 +108,15 @@ TEST_CASE("campaign files are read strictly", "[calibration][campaign]") {
   expect_config_error(file, "widht");
   with(t + "[quick]\nmethod = { max_evaluations = -1 }\n");
   expect_config_error(file, "max_evaluations");
+  // Validation seeds must be fresh: not a search seed ([suite] seeds = [1] by default).
+  with(std::string(t).replace(t.find("seeds = [11, 12]"), 16, "seeds = [1, 11]"));
+  expect_config_error(file, "search seed");
+  with(std::string(t).replace(t.find("seeds = [11, 12]"), 16, "seeds = [11, 11]"));
+  expect_config_error(file, "listed twice");
+  with(t + "[quick]\nvalidation = { seeds = [1] }\n");
+  expect_config_error(file, "search seed");
+  with(std::string(t).replace(t.find("seeds = [11, 12]"), 16, "seeds = []"));
+  CHECK(read_campaign_config(file, false).validation.seeds.empty());
   // A missing material file names it.
   with(std::string(t).replace(t.find(kMaterial), kMaterial.size(), "/nonexistent/m.toml"));
   expect_config_error(file, "/nonexistent/m.toml");
@@ -183,6 +193,29 @@ TEST_CASE("a reduced calibration recovers a synthetic target and resumes from it
       CHECK(j["achieved"]["friction_angle_deg"].get<double>() == r.best.observables[1]);
       CHECK(j["simulations"].get<int>() == r.points);
       CHECK(j["wall_time_s"].get<double>() > 0.0);
+      // The calibrated material on the two fresh seeds: per target its values, mean, std and
+      // standard error, and the two-standard-error judgement.
+      REQUIRE(resumed.validation.run);
+      REQUIRE(resumed.validation.targets.size() == 2);
+      const auto& v = j["validation"];
+      CHECK(v["run"] == true);
+      CHECK(v["seeds"] == nlohmann::json::array({11, 12}));
+      CHECK(v["tests_run"].get<int>() == 6);
+      for (int k = 0; k < 2; ++k) {
+        const TargetValidation& tv = resumed.validation.targets[k];
+        INFO(tv.observable << ": " << tv.values[0] << ", " << tv.values[1]);
+        REQUIRE(tv.values.size() == 2);
+        CHECK(v["targets"][k]["count"].get<int>() == tv.spread.count);
+        if (tv.spread.count == 2) {
+          const double mean = 0.5 * (tv.values[0] + tv.values[1]);
+          CHECK(tv.spread.mean == Approx(mean));
+          CHECK(tv.spread.std_error == Approx(std::abs(tv.values[0] - tv.values[1]) / 2.0));
+          CHECK(tv.within_known);
+          CHECK(tv.within_two_stderr == (std::abs(mean - tv.target) <= 2.0 * tv.spread.std_error));
+          CHECK(v["targets"][k]["within_two_stderr"].get<bool>() == tv.within_two_stderr);
+        }
+      }
+      CHECK(read_text(o.out_dir / "report.md").find("## Validation on fresh specimens") != std::string::npos);
     }
   }
 }
