@@ -262,7 +262,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
   // Probe objective for the log's columns (the log must exist before the real objective).
   SuiteObjective probe(c.material, c.space, c.targets, c.suite, nullptr);
   EvaluationLog log(o.out_dir / "evaluations.csv", probe.parameter_columns(), probe.observable_columns(),
-                    o.resume, "campaign " + c.name + " (" + c.file.string() + ")");
+                    o.resume, "campaign " + c.name + " (" + c.file.string() + ")", c.suite.seeds.size() > 1);
   SuiteObjective f(c.material, c.space, c.targets, c.suite, &log);
   if (o.runner) f.set_runner(o.runner);
   LocalRunner local;

@@ -95,15 +95,23 @@ std::string report_md(const CampaignConfig& c, const CampaignResult& r, const Ca
   s << " MPa, seeds";
   for (auto x : c.suite.seeds) s << " " << x;
   s << ", specimen " << c.suite.specimen.width << " m x " << c.suite.specimen.height << " m\n\n";
-  s << "## Targets\n\n| observable | target | tolerance | achieved | residual | hit |\n|---|---|---|---|---|---|\n";
+  const std::size_t K = c.suite.seeds.size();
+  s << "## Targets\n\n";
+  if (K > 1) s << "Achieved: the mean over the " << K << " search seeds (std and standard error over them beside).\n\n";
+  s << "| observable | target | tolerance | achieved |" << (K > 1 ? " std | std. error |" : "")
+    << " residual | hit |\n|---|---|---|---|" << (K > 1 ? "---|---|" : "") << "---|---|\n";
   for (std::size_t k = 0; k < c.targets.targets.size(); ++k) {
     const Target& t = c.targets.targets[k];
     const std::string u = unit_of(t.observable);
     const double a = r.has_best ? r.best.observables[k] : std::nan("");
     const double res = r.has_best ? r.best.residuals[k] : std::nan("");
     s << "| " << t.observable << " | " << human(t.value, u) << " | " << human(t.tolerance, u) << " | "
-      << human(a, u) << " | " << human(res, "-") << " | "
-      << (std::abs(res) < c.method.hit_threshold ? "yes" : "no") << " |\n";
+      << human(a, u) << " | ";
+    if (K > 1) {
+      const double sd = r.has_best && k < r.best.observable_std.size() ? r.best.observable_std[k] : std::nan("");
+      s << human(sd, u) << " | " << human(sd / std::sqrt(static_cast<double>(K)), u) << " | ";
+    }
+    s << human(res, "-") << " | " << (std::abs(res) < c.method.hit_threshold ? "yes" : "no") << " |\n";
   }
   s << "\n## Parameters\n\n| parameter | unit | lower | upper | scaling | start | calibrated |\n|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < c.space.parameters.size(); ++k) {
@@ -148,6 +156,16 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
                        {"achieved", json_number(a)},
                        {"residual", json_number(res)},
                        {"hit", std::abs(res) < c.method.hit_threshold}});
+    // Several search seeds: "achieved" is the mean over them; their spread beside it.
+    const std::size_t K = c.suite.seeds.size();
+    if (K > 1) {
+      const double sd = r.has_best && k < r.best.observable_std.size() ? r.best.observable_std[k] : std::nan("");
+      ojson& x = targets.back();
+      x["seeds"] = K;
+      x["mean"] = json_number(a);
+      x["std"] = json_number(sd);
+      x["stderr"] = json_number(sd / std::sqrt(static_cast<double>(K)));
+    }
     achieved[t.observable] = json_number(a);
   }
   j["targets"] = targets;

@@ -47,8 +47,12 @@ std::string clean_message(std::string m) {
 }  // namespace
 
 EvaluationLog::EvaluationLog(std::filesystem::path file, std::vector<LogColumn> parameters,
-                             std::vector<LogColumn> observables, bool resume, const std::string& comment)
-    : file_(std::move(file)), parameters_(std::move(parameters)), observables_(std::move(observables)) {
+                             std::vector<LogColumn> observables, bool resume, const std::string& comment,
+                             bool seed_statistics)
+    : file_(std::move(file)),
+      parameters_(std::move(parameters)),
+      observables_(std::move(observables)),
+      seed_statistics_(seed_statistics) {
   const bool exists = std::filesystem::exists(file_);
   if (exists && !resume)
     throw std::runtime_error(file_.string() + ": a log exists already (resume the campaign, or choose "
@@ -78,6 +82,8 @@ std::string EvaluationLog::header() const {
   for (const LogColumn& c : parameters_) column("", c.name, c.unit);
   for (const LogColumn& c : observables_) column("", c.name, c.unit);
   for (const LogColumn& c : observables_) column("r_", c.name, "-");
+  if (seed_statistics_)
+    for (const LogColumn& c : observables_) column("std_", c.name, c.unit);
   h += ",objective[-],wall_time_s[s],message";
   return h;
 }
@@ -94,7 +100,7 @@ void EvaluationLog::read_back() {
   int number_of_line = 0;
   bool header_seen = false;
   const std::size_t np = parameters_.size(), no = observables_.size();
-  const std::size_t columns = 2 + np + 2 * no + 3;
+  const std::size_t columns = 2 + np + (seed_statistics_ ? 3 : 2) * no + 3;
   while (std::getline(lines, line)) {
     ++number_of_line;
     const std::string where = file_.string() + ":" + std::to_string(number_of_line);
@@ -117,6 +123,8 @@ void EvaluationLog::read_back() {
     for (std::size_t p = 0; p < np; ++p) r.parameters.push_back(parse_number(cells[k++], where));
     for (std::size_t o = 0; o < no; ++o) r.observables.push_back(parse_number(cells[k++], where));
     for (std::size_t o = 0; o < no; ++o) r.residuals.push_back(parse_number(cells[k++], where));
+    if (seed_statistics_)
+      for (std::size_t o = 0; o < no; ++o) r.observable_std.push_back(parse_number(cells[k++], where));
     r.objective = parse_number(cells[k++], where);
     r.wall_time_s = parse_number(cells[k++], where);
     r.message = cells[k++];
@@ -146,7 +154,8 @@ std::optional<EvaluationRecord> EvaluationLog::find(const std::vector<double>& p
 
 const EvaluationRecord& EvaluationLog::append(EvaluationRecord r) {
   if (r.parameters.size() != parameters_.size() || r.observables.size() != observables_.size() ||
-      r.residuals.size() != observables_.size())
+      r.residuals.size() != observables_.size() ||
+      (seed_statistics_ && r.observable_std.size() != observables_.size()))
     throw std::invalid_argument("EvaluationLog::append: the record does not have the log's columns");
   r.index = static_cast<int>(records_.size());
   std::string line = std::to_string(r.index);
@@ -158,6 +167,8 @@ const EvaluationRecord& EvaluationLog::append(EvaluationRecord r) {
   for (double v : r.parameters) cell(number(v));
   for (double v : r.observables) cell(number(v));
   for (double v : r.residuals) cell(number(v));
+  if (seed_statistics_)
+    for (double v : r.observable_std) cell(number(v));
   cell(number(r.objective));
   cell(number(r.wall_time_s));
   cell(clean_message(r.message));

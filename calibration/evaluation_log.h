@@ -6,7 +6,10 @@
 // Format (evaluations.csv; units in the header):
 //   # demcal calibration log; <free text>
 //   index[-],status,<parameter>[unit],...,<observable>[unit],...,r_<observable>[-],...,
-//   objective[-],wall_time_s[s],message
+//   [std_<observable>[unit],...,]objective[-],wall_time_s[s],message
+// The std_ columns (the sample standard deviation of each observable over the specimen seeds
+// of the evaluation) are there only in a log opened with seed_statistics (a campaign on
+// several seeds); its observables are then the means over the seeds.
 // Numbers are written in their shortest round-trip form, so a value read back is the value
 // written, bit for bit: a point is "the same" when every parameter is equal exactly. The
 // message has its commas and line breaks replaced (it is the last column, never quoted); it
@@ -32,6 +35,8 @@ struct EvaluationRecord {
   std::vector<double> parameters;   ///< physical values, in the campaign's order
   std::vector<double> observables;  ///< NaN where not available
   std::vector<double> residuals;    ///< weighted residuals of the targets
+  /// Sample std of each observable over the seeds (a log with seed statistics; else empty).
+  std::vector<double> observable_std;
   double objective = 0.0;           ///< [-] sum of squared residuals (NaN when failed)
   double wall_time_s = 0.0;         ///< [s]
   std::string message;
@@ -57,7 +62,8 @@ class EvaluationLog {
   /// an error (a campaign never overwrites another's log). Creates the file with its header
   /// when it does not exist.
   EvaluationLog(std::filesystem::path file, std::vector<LogColumn> parameters,
-                std::vector<LogColumn> observables, bool resume, const std::string& comment = "");
+                std::vector<LogColumn> observables, bool resume, const std::string& comment = "",
+                bool seed_statistics = false);
 
   /// The records read back at opening and appended since, in order.
   const std::vector<EvaluationRecord>& records() const { return records_; }
@@ -74,6 +80,7 @@ class EvaluationLog {
   void read_back();
   std::filesystem::path file_;
   std::vector<LogColumn> parameters_, observables_;
+  bool seed_statistics_ = false;
   std::vector<EvaluationRecord> records_;
   std::ofstream out_;
 };

@@ -82,6 +82,7 @@ std::string pack(int index, const EvaluationRecord& r) {
   w.put(r.parameters);
   w.put(r.observables);
   w.put(r.residuals);
+  w.put(r.observable_std);
   w.put(r.objective);
   w.put(r.wall_time_s);
   w.put(r.message);
@@ -98,6 +99,7 @@ std::pair<int, EvaluationRecord> unpack(const std::string& bytes) {
   r.parameters = rd.get_vector();
   r.observables = rd.get_vector();
   r.residuals = rd.get_vector();
+  r.observable_std = rd.get_vector();
   r.objective = rd.get<double>();
   r.wall_time_s = rd.get<double>();
   r.message = rd.get_string();

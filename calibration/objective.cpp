@@ -42,6 +42,8 @@ EvaluationRecord SuiteObjective::simulate(const std::vector<double>& values, int
   const std::size_t nt = targets_.targets.size();
   r.observables.assign(nt, std::nan(""));
   r.residuals.assign(nt, std::nan(""));
+  const bool several_seeds = suite_.seeds.size() > 1;
+  if (several_seeds) r.observable_std.assign(nt, std::nan(""));
   r.objective = std::nan("");
   try {
     const biaxial::DemMaterial m = material(values);
@@ -55,7 +57,11 @@ EvaluationRecord SuiteObjective::simulate(const std::vector<double>& values, int
     if (jobs > 0) suite.jobs = jobs;
     const BiaxialSuiteResult s = run_biaxial_suite(m, suite);
     r.wall_time_s = s.wall_time_s;
-    for (std::size_t k = 0; k < nt; ++k) r.observables[k] = suite_observable(s, targets_.targets[k].observable);
+    for (std::size_t k = 0; k < nt; ++k) {
+      r.observables[k] = suite_observable(s, targets_.targets[k].observable);
+      if (several_seeds)
+        r.observable_std[k] = seed_spread(suite_seed_observables(s, targets_.targets[k].observable)).std_dev;
+    }
     r.residuals = target_residuals(targets_, s);
     double sum = 0.0;
     bool finite = true;

@@ -53,6 +53,16 @@ bool is_observable(const std::string& name, std::string* unit) {
 }
 
 double suite_observable(const BiaxialSuiteResult& r, const std::string& name) {
+  // Several seeds: the mean of the seeds' own values, defined only when every seed has one.
+  if (r.seeds.size() > 1) {
+    const std::vector<double> v = suite_seed_observables(r, name);
+    double sum = 0.0;
+    for (double x : v) {
+      if (!std::isfinite(x)) return std::nan("");
+      sum += x;
+    }
+    return sum / static_cast<double>(v.size());
+  }
   if (name == "cohesion") return if_ok(r.pooled.peak, r.pooled.peak.cohesion);
   if (name == "friction_angle_deg") return if_ok(r.pooled.peak, r.pooled.peak.friction_angle_deg);
   if (name == "residual_cohesion") return if_ok(r.pooled.residual, r.pooled.residual.cohesion);

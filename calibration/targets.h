@@ -50,7 +50,10 @@ struct TargetSet {
 
 /// Whether `name` is an observable (see the file comment); `unit` gets its unit.
 bool is_observable(const std::string& name, std::string* unit = nullptr);
-/// The observable of a suite result, NaN when the suite cannot give it.
+/// The observable of a suite result, NaN when the suite cannot give it. One seed: its value
+/// (the pooled envelope is that seed's). Several seeds: the mean over the seeds of each
+/// seed's own value (suite_seed_observables), NaN unless every seed has one; the targets are
+/// judged on this mean.
 double suite_observable(const BiaxialSuiteResult& result, const std::string& name);
 /// The observable of each seed of the suite, in the order of its seeds (NaN where that seed
 /// did not measure it): cohesion and friction angles from the seed's own envelopes, E and nu

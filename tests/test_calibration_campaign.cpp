@@ -345,3 +345,53 @@ TEST_CASE("demcal sensitivity: sweeps, Morris effects and identifiability of a s
   CHECK(static_cast<int>(read_lines(out / "evaluations.csv").size()) == before);
   CHECK(run_demcal("sensitivity '" + file.string() + "' --quiet --no-figures --out '" + out.string() + "'") == 2);
 }
+
+// Several search seeds: the targets are judged on the mean over the seeds of each seed's own
+// value, the log gets the std over the seeds (std_ columns), summary.json and report.md give
+// mean, std and standard error beside the target, and a resumed campaign reads them back.
+TEST_CASE("a campaign on two seeds judges the mean and reports the seed spread", "[calibration][campaign][slow]") {
+  const auto dir = scene_tmp_dir("campaign_two_seeds");
+  const auto targets = dir / "targets.toml";
+  write_text(targets, targets_file(10e6, 18.0, 1e5, 0.1));
+  const auto file = dir / "campaign.toml";
+  std::string text = tiny_campaign(targets.string(), "neldermead", 2);
+  text.insert(text.find("strain_rate = 1.6e-4"), "seeds = [1, 2]\n");
+  write_text(file, text);
+  const CampaignConfig c = read_campaign_config(file, false);
+  REQUIRE(c.suite.seeds == std::vector<uint64_t>{1, 2});
+
+  // The observable of one simulation against the suite run by hand.
+  SuiteObjective f(c.material, c.space, c.targets, c.suite, nullptr);
+  const EvaluationRecord rec = f.simulate(c.start, 2);
+  REQUIRE(rec.status == "ok");
+  const BiaxialSuiteResult s = run_biaxial_suite(f.material(c.start), c.suite);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::vector<double> v = suite_seed_observables(s, c.targets.targets[k].observable);
+    REQUIRE(v.size() == 2);
+    CHECK(rec.observables[k] == Approx(0.5 * (v[0] + v[1])).epsilon(1e-12));
+    CHECK(rec.observable_std[k] == Approx(std::abs(v[0] - v[1]) / std::sqrt(2.0)).epsilon(1e-12));
+  }
+  // Not the pooled fit (two seeds' points fitted together).
+  CHECK(rec.observables[0] != s.pooled.peak.cohesion);
+
+  CampaignRunOptions o;
+  o.out_dir = dir / "run";
+  std::filesystem::remove_all(o.out_dir);
+  const CampaignResult r = run_campaign(c, o);
+  REQUIRE(r.has_best);
+  const auto rows = read_lines(o.out_dir / "evaluations.csv");
+  REQUIRE(rows.size() >= 3);
+  CHECK(rows[1].find("std_cohesion[Pa],std_friction_angle_deg[deg]") != std::string::npos);
+  write_campaign_outputs(c, r, CampaignReportInfo{}, o.out_dir);
+  const auto j = nlohmann::json::parse(read_text(o.out_dir / "summary.json"));
+  CHECK(j["targets"][0]["seeds"].get<int>() == 2);
+  CHECK(j["targets"][0]["mean"].get<double>() == r.best.observables[0]);
+  CHECK(j["targets"][0]["std"].get<double>() == r.best.observable_std[0]);
+  CHECK(j["targets"][0]["stderr"].get<double>() == Approx(r.best.observable_std[0] / std::sqrt(2.0)));
+  CHECK(read_text(o.out_dir / "report.md").find("mean over the 2 search seeds") != std::string::npos);
+  CampaignRunOptions again = o;
+  again.resume = true;
+  const CampaignResult resumed = run_campaign(c, again);
+  CHECK(resumed.simulations == 0);
+  CHECK(resumed.best.observable_std == r.best.observable_std);
+}
