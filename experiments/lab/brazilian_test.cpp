@@ -392,13 +392,8 @@ LabResult run_brazilian_test(const DemMaterial& material, const BrazilianOptions
   so.seed = seed;
   so.threads = options.threads;
   const biaxial::Specimen square = biaxial::build_specimen(material, so);
-  LabResult r = rerun_at_dt_guard(
-      [&](double dt_scale) {
-        BrazilianOptions o = options;
-        o.dt *= dt_scale;
-        return run_brazilian_test(material, square, o);
-      },
-      options.dt_retries, options.dt_retry_factor);
+  LabResult r =
+      rerun_at_dt_guard(options, [&](const BrazilianOptions& o) { return run_brazilian_test(material, square, o); });
   r.seed = seed;
   if (square.status == biaxial::Specimen::kInvalidInput) r.status = LabResult::kInvalidInput;
   r.seconds = scene::seconds_since(start);

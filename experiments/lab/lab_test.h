@@ -93,6 +93,18 @@ const char* to_string(LabResult::Status s);
 /// seconds include every attempt.
 LabResult rerun_at_dt_guard(const std::function<LabResult(double dt_scale)>& attempt, int retries,
                             double factor);
+/// The same for a test whose Options have dt [s], dt_retries and dt_retry_factor: run(o) with
+/// o = options at dt x dt_scale.
+template <class Options, class Run>
+LabResult rerun_at_dt_guard(const Options& options, const Run& run) {
+  return rerun_at_dt_guard(
+      [&](double dt_scale) {
+        Options o = options;
+        o.dt *= dt_scale;
+        return run(o);
+      },
+      options.dt_retries, options.dt_retry_factor);
+}
 /// How bad a status is, for "the worst of the seeds": kOk 0 < kNotFinished < kUnstable <
 /// kSpecimenFailed < kInvalidInput 4.
 int severity(LabResult::Status s);

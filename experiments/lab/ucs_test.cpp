@@ -409,13 +409,8 @@ LabResult run_ucs_test(const DemMaterial& material, const UcsOptions& options, u
   so.seed = seed;
   so.threads = options.threads;
   const biaxial::Specimen specimen = biaxial::build_specimen(material, so);
-  LabResult r = rerun_at_dt_guard(
-      [&](double dt_scale) {
-        UcsOptions o = options;
-        o.dt *= dt_scale;
-        return run_ucs_test(material, specimen, o);
-      },
-      options.dt_retries, options.dt_retry_factor);
+  LabResult r =
+      rerun_at_dt_guard(options, [&](const UcsOptions& o) { return run_ucs_test(material, specimen, o); });
   r.seed = seed;
   if (specimen.status == biaxial::Specimen::kInvalidInput) r.status = LabResult::kInvalidInput;
   r.seconds = scene::seconds_since(start);
