@@ -9,6 +9,7 @@ add_library(demcal_calibration STATIC
   campaign_config.cpp
   campaign_report.cpp
   ceres_search.cpp
+  confidence.cpp
   evaluation_log.cpp
   mohr_coulomb.cpp
   mpi_runner.cpp

@@ -331,6 +331,33 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
       o.progress(line);
     }
   }
+  // Confidence region: the noise of the judged observables is the search seeds' std / sqrt(K)
+  // (K > 1), else one specimen's, measured on the validation seeds.
+  {
+    const std::size_t K = c.suite.seeds.size();
+    std::vector<double> noise(m, std::nan(""));
+    std::string from;
+    if (K > 1 && static_cast<int>(r.best.observable_std.size()) == m) {
+      for (int i = 0; i < m; ++i) noise[i] = r.best.observable_std[i] / std::sqrt(static_cast<double>(K));
+      from = "search seeds";
+    } else if (K == 1 && r.validation.run && static_cast<int>(r.validation.targets.size()) == m) {
+      for (int i = 0; i < m; ++i) noise[i] = r.validation.targets[i].spread.std_dev;
+      from = "validation seeds (the noise of one specimen)";
+    }
+    // Observables of the successful evaluations, from their residuals: y = t + r tol / w.
+    std::vector<std::pair<std::vector<double>, std::vector<double>>> pts;
+    for (const auto& [u, res] : tracker.successes()) {
+      std::vector<double> y(m);
+      for (int i = 0; i < m; ++i) {
+        const Target& t = c.targets.targets[i];
+        y[i] = t.value + res[i] * t.tolerance / t.weight;
+      }
+      pts.emplace_back(u, y);
+    }
+    r.confidence = confidence_region(c.space, r.best_unit, pts, noise);
+    r.confidence.noise = from;
+    r.confidence.seeds = static_cast<int>(K);
+  }
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }

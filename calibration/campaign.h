@@ -14,6 +14,7 @@
 // so they ask for the same points again) and the campaign goes on where it stopped.
 #pragma once
 
+#include "calibration/confidence.h"
 #include "calibration/validation.h"
 
 #include <filesystem>
@@ -71,6 +72,9 @@ struct CampaignResult {
   /// The calibrated (best) material on the fresh seeds of [validation] (validation.h); not
   /// run when there is no best point or no seed.
   ValidationResult validation;
+  /// 95 % intervals and correlations of the calibrated parameters (confidence.h), from the
+  /// local Jacobian and the specimen noise (search seeds when several, else validation).
+  ConfidenceRegion confidence;
   bool hit() const { return status == kHit; }
 };
 

@@ -125,6 +125,19 @@ std::string report_md(const CampaignConfig& c, const CampaignResult& r, const Ca
     for (const auto& d : r.diagnosis) s << "- " << d << "\n";
   }
   if (r.validation.run) s << "\n" << validation_markdown(r.validation, r.hit());
+  s << "\n## Confidence region of the calibrated parameters\n\n";
+  if (r.confidence.ok) {
+    s << "95 % intervals from the local Jacobian (" << r.confidence.points_used
+      << " nearest evaluations) and the specimen noise of the targets (" << r.confidence.noise
+      << "); first order, see calibration/confidence.h.\n\n| parameter | calibrated | lower95 | upper95 | |\n|---|---|---|---|---|\n";
+    for (const ParameterInterval& p : r.confidence.parameters)
+      s << "| " << p.name << " | " << p.value << " | " << p.lower95 << " | " << p.upper95 << " | "
+        << (p.beyond_bounds ? "beyond the bounds" : "") << " |\n";
+    if (r.confidence.parameters.size() == 2)
+      s << "\nCorrelation of the two: " << r.confidence.correlation[0][1] << ".\n";
+  } else {
+    s << "Not known: " << r.confidence.message << ".\n";
+  }
   s << "\n## Convergence\n\n![convergence](convergence.png)\n\n![path](path.png)\n\n";
   s << "Files: `calibrated_material.toml`, `evaluations.csv` (every simulation), `history.csv` "
        "(best so far), `summary.json`, `config.json`.\n";
@@ -180,6 +193,10 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
                       {"scaling", to_string(p.scaling)},
                       {"start", c.start[k]},
                       {"calibrated", r.has_best ? json_number(r.best.parameters[k]) : ojson(nullptr)}});
+    // The 95 % interval of the confidence region (confidence.h), null when it is not known.
+    const bool ci = r.confidence.ok && k < r.confidence.parameters.size();
+    params.back()["lower95"] = ci ? json_number(r.confidence.parameters[k].lower95) : ojson(nullptr);
+    params.back()["upper95"] = ci ? json_number(r.confidence.parameters[k].upper95) : ojson(nullptr);
   }
   j["parameters"] = params;
   j["simulations"] = r.points;
@@ -197,6 +214,7 @@ ojson campaign_summary_json(const CampaignConfig& c, const CampaignResult& r, co
   j["unmet"] = unmet;
   j["diagnosis"] = r.diagnosis;
   j["validation"] = validation_json(r.validation);
+  j["confidence"] = confidence_json(r.confidence);
   j["hit_threshold"] = c.method.hit_threshold;
   j["suite"] = {{"profile", c.profile}, {"options", suite_options_json(c.suite)}};
   j["files"] = {{"calibrated_material", "calibrated_material.toml"},

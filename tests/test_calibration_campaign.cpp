@@ -216,6 +216,16 @@ TEST_CASE("a reduced calibration recovers a synthetic target and resumes from it
         }
       }
       CHECK(read_text(o.out_dir / "report.md").find("## Validation on fresh specimens") != std::string::npos);
+      // The confidence region from the validation seeds' noise: intervals around the result.
+      INFO(resumed.confidence.message);
+      if (resumed.confidence.ok) {
+        for (int k = 0; k < 2; ++k) {
+          CHECK(j["parameters"][k]["lower95"].get<double>() < r.best.parameters[k]);
+          CHECK(j["parameters"][k]["upper95"].get<double>() > r.best.parameters[k]);
+        }
+      } else {
+        CHECK(j["parameters"][0]["lower95"].is_null());
+      }
     }
   }
 }
