@@ -171,24 +171,11 @@ std::vector<std::string> diagnose(const CampaignConfig& c, const CampaignResult&
                   ") for a local model of the residuals");
     return out;
   }
-  std::vector<std::pair<double, std::size_t>> by_distance;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    double d = 0.0;
-    for (int j = 0; j < n; ++j) d += (pts[k].first[j] - u0[j]) * (pts[k].first[j] - u0[j]);
-    by_distance.emplace_back(d, k);
-  }
-  std::sort(by_distance.begin(), by_distance.end());
-  const int use = std::min<int>(static_cast<int>(pts.size()), 3 * n + 3);
-  Eigen::MatrixXd a(use, n + 1);
-  Eigen::MatrixXd b(use, m);
-  for (int row = 0; row < use; ++row) {
-    const auto& p = pts[by_distance[row].second];
-    a(row, 0) = 1.0;
-    for (int j = 0; j < n; ++j) a(row, j + 1) = p.first[j] - u0[j];
-    for (int i = 0; i < m; ++i) b(row, i) = p.second[i];
-  }
-  const Eigen::MatrixXd coef = a.completeOrthogonalDecomposition().solve(b);  // (n+1) x m
-  const Eigen::MatrixXd grad = coef.bottomRows(n);                             // d r_i / d u_j
+  int use = 0;
+  const std::vector<std::vector<double>> slopes = local_slopes(pts, u0, n, m, &use);
+  Eigen::MatrixXd grad(n, m);  // d r_i / d u_j
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) grad(j, i) = slopes[j][i];
   const std::vector<double>& res = r.best.residuals;
   const double hit = c.method.hit_threshold;
   // Where the linear model puts the solution of a set of targets (least squares, then clamped

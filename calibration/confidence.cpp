@@ -18,6 +18,32 @@ double unit_to_value(const Parameter& p, double u) {
   return p.lower + u * (p.upper - p.lower);
 }
 
+std::vector<std::vector<double>> local_slopes(
+    const std::vector<std::pair<std::vector<double>, std::vector<double>>>& pts, const std::vector<double>& u0,
+    int n, int m, int* used) {
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    double d = 0.0;
+    for (int j = 0; j < n; ++j) d += (pts[k].first[j] - u0[j]) * (pts[k].first[j] - u0[j]);
+    by_distance.emplace_back(d, k);
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  const int use = std::min<int>(static_cast<int>(pts.size()), 3 * n + 3);
+  if (used) *used = use;
+  Eigen::MatrixXd a(use, n + 1), b(use, m);
+  for (int row = 0; row < use; ++row) {
+    const auto& p = pts[by_distance[row].second];
+    a(row, 0) = 1.0;
+    for (int j = 0; j < n; ++j) a(row, j + 1) = p.first[j] - u0[j];
+    for (int i = 0; i < m; ++i) b(row, i) = p.second[i];
+  }
+  const Eigen::MatrixXd coef = a.completeOrthogonalDecomposition().solve(b);  // (n+1) x m
+  std::vector<std::vector<double>> out(n, std::vector<double>(m));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) out[j][i] = coef(j + 1, i);
+  return out;
+}
+
 ConfidenceRegion confidence_region(const ParameterSpace& space, const std::vector<double>& u0,
                                    const std::vector<std::pair<std::vector<double>, std::vector<double>>>& pts,
                                    const std::vector<double>& noise) {
@@ -39,24 +65,10 @@ ConfidenceRegion confidence_region(const ParameterSpace& space, const std::vecto
     out.message = "too few successful evaluations (" + std::to_string(pts.size()) + ") for a local model";
     return out;
   }
-  std::vector<std::pair<double, std::size_t>> by_distance;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    double d = 0.0;
-    for (int j = 0; j < n; ++j) d += (pts[k].first[j] - u0[j]) * (pts[k].first[j] - u0[j]);
-    by_distance.emplace_back(d, k);
-  }
-  std::sort(by_distance.begin(), by_distance.end());
-  const int use = std::min<int>(static_cast<int>(pts.size()), 3 * n + 3);
-  out.points_used = use;
-  Eigen::MatrixXd a(use, n + 1), b(use, m);
-  for (int row = 0; row < use; ++row) {
-    const auto& p = pts[by_distance[row].second];
-    a(row, 0) = 1.0;
-    for (int j = 0; j < n; ++j) a(row, j + 1) = p.first[j] - u0[j];
-    for (int i = 0; i < m; ++i) b(row, i) = p.second[i];
-  }
-  const Eigen::MatrixXd coef = a.completeOrthogonalDecomposition().solve(b);  // (n+1) x m
-  const Eigen::MatrixXd jac = coef.bottomRows(n).transpose();                  // m x n: dy_i / du_j
+  const std::vector<std::vector<double>> slopes = local_slopes(pts, u0, n, m, &out.points_used);
+  Eigen::MatrixXd jac(m, n);  // dy_i / du_j
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) jac(i, j) = slopes[j][i];
   Eigen::MatrixXd whitened = jac;
   for (int i = 0; i < m; ++i) whitened.row(i) /= noise[i];
   const Eigen::MatrixXd fisher = whitened.transpose() * whitened;  // J^T S^-1 J

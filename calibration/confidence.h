@@ -51,6 +51,13 @@ struct ConfidenceRegion {
   std::vector<std::vector<double>> correlation;  ///< n x n
 };
 
+/// The local linear model shared with the campaign's diagnosis: the least-squares slopes
+/// d value_i / d u_j (n rows, m columns) of the `values` of the min(3 n + 3, N) points nearest
+/// to `u0` (unit cube, with an intercept); `used` gets that number of points.
+std::vector<std::vector<double>> local_slopes(
+    const std::vector<std::pair<std::vector<double>, std::vector<double>>>& points,
+    const std::vector<double>& u0, int n, int m, int* used);
+
 /// The region from `points`: (unit coordinates, observables) of successful evaluations,
 /// `best_unit` the calibrated point, `noise` sigma_i / sqrt(K) per target (finite, > 0).
 ConfidenceRegion confidence_region(const ParameterSpace& space, const std::vector<double>& best_unit,
