@@ -16,12 +16,20 @@
 //
 // summary.json (SI units; "units" repeats them):
 //   version, campaign, config, quick, method, status ("hit", "not_reached", "failed"),
-//   message, targets [{observable, unit, value, tolerance, weight, achieved, residual, hit}],
+//   message, targets [{observable, unit, value, tolerance, weight, achieved, residual, hit;
+//   with several search seeds also seeds, mean (= achieved), std, stderr}],
 //   achieved {observable: value}, parameters [{name, unit, lower, upper, scaling, start,
-//   calibrated}], simulations (distinct points behind the result, including those a resumed
-//   campaign took from its log), simulations_run (run by this process), from_log, failures,
-//   batches, wall_time_s (this process), cores, mpi_ranks, unmet [observable],
-//   diagnosis [text], suite {profile, options}, files {...}
+//   calibrated, lower95, upper95 (null when the confidence region is not known)}],
+//   simulations (distinct points behind the result, including those a resumed campaign took
+//   from its log), simulations_run (run by this process), from_log, failures,
+//   tests_rerun_at_smaller_dt, simulations_with_dt_reruns, batches, wall_time_s (this
+//   process, validation included), cores, mpi_ranks, unmet [observable], diagnosis [text],
+//   validation {run, status, message, seeds, all_within_two_stderr, tests_run,
+//   tests_converged, tests_rerun_at_smaller_dt, wall_time_s, targets [{observable, unit,
+//   target, tolerance, values, count, mean, std, stderr, within_two_stderr (null: unknown),
+//   within_tolerance}]} (validation.h), confidence {ok, message, method, noise_from, seeds,
+//   points_used, observable_noise, parameters [{name, value, lower95, upper95, unit_std,
+//   beyond_bounds}], correlation} (confidence.h), suite {profile, options}, files {...}
 // Every file is written whole under a temporary name and renamed.
 #pragma once
 
