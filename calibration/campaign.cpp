@@ -88,6 +88,8 @@ class Tracker {
   }
   /// Successful points: unit coordinates and residuals (for the diagnosis).
   const std::vector<std::pair<std::vector<double>, std::vector<double>>>& successes() const { return ok_points_; }
+  /// The same points with their observables (for the confidence region).
+  const std::vector<std::pair<std::vector<double>, std::vector<double>>>& observed() const { return ok_observed_; }
 
  private:
   void note(const std::vector<double>& v, const Evaluation& e) {
@@ -104,6 +106,7 @@ class Tracker {
     step.objective = rec.objective;
     if (e.ok()) {
       ok_points_.emplace_back(c_.space.to_unit(rec.parameters), rec.residuals);
+      ok_observed_.emplace_back(ok_points_.back().first, rec.observables);
       if (!best_ || rec.objective < best_->objective) best_ = rec;
       bool all = true;
       for (double x : rec.residuals) all = all && std::abs(x) < c_.method.hit_threshold;
@@ -145,7 +148,7 @@ class Tracker {
   Clock::time_point start_;
   std::set<std::vector<double>> seen_;  // distinct points asked (physical values)
   std::optional<EvaluationRecord> best_;
-  std::vector<std::pair<std::vector<double>, std::vector<double>>> ok_points_;
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> ok_points_, ok_observed_;
   std::vector<CampaignStep> history_;
   int simulations_ = 0, from_log_ = 0, failures_ = 0, batches_ = 0;
   int tests_rerun_dt_ = 0, points_with_dt_reruns_ = 0;
@@ -331,17 +334,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
       for (int i = 0; i < m; ++i) noise[i] = r.validation.targets[i].spread.std_dev;
       from = "validation seeds (the noise of one specimen)";
     }
-    // Observables of the successful evaluations, from their residuals: y = t + r tol / w.
-    std::vector<std::pair<std::vector<double>, std::vector<double>>> pts;
-    for (const auto& [u, res] : tracker.successes()) {
-      std::vector<double> y(m);
-      for (int i = 0; i < m; ++i) {
-        const Target& t = c.targets.targets[i];
-        y[i] = t.value + res[i] * t.tolerance / t.weight;
-      }
-      pts.emplace_back(u, y);
-    }
-    r.confidence = confidence_region(c.space, r.best_unit, pts, noise);
+    r.confidence = confidence_region(c.space, r.best_unit, tracker.observed(), noise);
     r.confidence.noise = from;
     r.confidence.seeds = static_cast<int>(K);
   }

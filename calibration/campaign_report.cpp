@@ -37,6 +37,45 @@ std::string human(double v, const std::string& unit) {
   return s.str();
 }
 
+/// The report's validation section: a table per target and one plain sentence on the outcome,
+/// saying so when the search hit on its own seeds (`search_hit`) but not on fresh ones.
+std::string validation_markdown(const ValidationResult& v, bool search_hit) {
+  std::ostringstream s;
+  s << "## Validation on fresh specimens\n\n";
+  if (!v.run) {
+    s << "Not run (" << v.message << ").\n";
+    return s.str();
+  }
+  s << "The calibrated material on seeds";
+  for (uint64_t x : v.seeds) s << " " << x;
+  s << " (not used by the search), the campaign's suite: " << v.tests_converged << " of " << v.tests_run
+    << " tests converged";
+  if (v.tests_rerun_dt > 0) s << ", " << v.tests_rerun_dt << " rerun at a smaller dt";
+  s << ", " << std::lround(v.wall_time_s) << " s.\n\n";
+  s << "| target | value | mean over the seeds | std | std. error | within 2 std. errors | within the tolerance |\n";
+  s << "|---|---|---|---|---|---|---|\n";
+  for (const TargetValidation& t : v.targets) {
+    s << "| " << t.observable << " | " << human(t.target, t.unit) << " +- " << human(t.tolerance, t.unit)
+      << " | " << human(t.spread.mean, t.unit) << " (" << t.spread.count << " seeds) | "
+      << human(t.spread.std_dev, t.unit) << " | " << human(t.spread.std_error, t.unit) << " | "
+      << (t.within_known ? (t.within_two_stderr ? "yes" : "**no**") : "unknown") << " | "
+      << (t.within_tolerance ? "yes" : "no") << " |\n";
+  }
+  s << "\n";
+  if (v.all_within_two_stderr) {
+    s << "Every target lies within two standard errors of the fresh specimens' mean.\n";
+  } else if (search_hit) {
+    s << "**The calibration hit its targets on its own seeds but not on fresh ones**: the targets "
+         "marked no (or unknown) lie outside two standard errors of the mean over the validation "
+         "seeds, i.e. the hit was a property of the search's specimens. Search on several seeds "
+         "([suite] seeds) to calibrate the material rather than one specimen.\n";
+  } else {
+    s << "Not every target lies within two standard errors of the fresh specimens' mean (the search "
+         "did not hit them on its own seeds either).\n";
+  }
+  return s.str();
+}
+
 std::string history_csv(const CampaignConfig& c, const CampaignResult& r) {
   std::string out = "point[-],simulations[-],log_index[-],objective[-],best_objective[-]";
   for (const Target& t : c.targets.targets) {

@@ -5,11 +5,13 @@
 
 #include <Eigen/Dense>
 
+#include "experiments/scene/json_number.h"
+
 namespace demcal::calibration {
 
 namespace {
 using ojson = nlohmann::ordered_json;
-ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+using scene::json_number;
 constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % of the normal distribution
 }  // namespace
 
@@ -100,20 +102,20 @@ ConfidenceRegion confidence_region(const ParameterSpace& space, const std::vecto
 
 nlohmann::ordered_json confidence_json(const ConfidenceRegion& r) {
   ojson noise = ojson::array();
-  for (double s : r.observable_noise) noise.push_back(number(s));
+  for (double s : r.observable_noise) noise.push_back(json_number(s));
   ojson corr = ojson::array();
   for (const auto& row : r.correlation) {
     ojson x = ojson::array();
-    for (double v : row) x.push_back(number(v));
+    for (double v : row) x.push_back(json_number(v));
     corr.push_back(x);
   }
   ojson params = ojson::array();
   for (const ParameterInterval& p : r.parameters)
     params.push_back({{"name", p.name},
                       {"value", p.value},
-                      {"lower95", number(p.lower95)},
-                      {"upper95", number(p.upper95)},
-                      {"unit_std", number(p.unit_std)},
+                      {"lower95", json_number(p.lower95)},
+                      {"upper95", json_number(p.upper95)},
+                      {"unit_std", json_number(p.unit_std)},
                       {"beyond_bounds", p.beyond_bounds}});
   return ojson{{"ok", r.ok},
                {"message", r.message},

@@ -1,27 +1,14 @@
 #include "calibration/validation.h"
 
 #include <cmath>
-#include <cstdio>
-#include <sstream>
+
+#include "experiments/scene/json_number.h"
 
 namespace demcal::calibration {
 
 namespace {
-
 using ojson = nlohmann::ordered_json;
-
-ojson number(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
-
-// Values in the observable's unit as a reader wants them: Pa as MPa, others as they are.
-std::string shown(double v, const std::string& unit) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  if (unit == "Pa") std::snprintf(b, sizeof b, "%.4g MPa", v * 1e-6);
-  else if (unit == "deg") std::snprintf(b, sizeof b, "%.4g deg", v);
-  else std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
+using scene::json_number;
 }  // namespace
 
 ValidationResult validate(const biaxial::DemMaterial& material, const BiaxialSuiteOptions& suite,
@@ -77,58 +64,21 @@ nlohmann::ordered_json validation_json(const ValidationResult& v) {
   ojson targets = ojson::array();
   for (const TargetValidation& t : v.targets) {
     ojson values = ojson::array();
-    for (double x : t.values) values.push_back(number(x));
+    for (double x : t.values) values.push_back(json_number(x));
     targets.push_back(ojson{{"observable", t.observable},
                             {"unit", t.unit},
                             {"target", t.target},
                             {"tolerance", t.tolerance},
                             {"values", values},
                             {"count", t.spread.count},
-                            {"mean", number(t.spread.mean)},
-                            {"std", number(t.spread.std_dev)},
-                            {"stderr", number(t.spread.std_error)},
+                            {"mean", json_number(t.spread.mean)},
+                            {"std", json_number(t.spread.std_dev)},
+                            {"stderr", json_number(t.spread.std_error)},
                             {"within_two_stderr", t.within_known ? ojson(t.within_two_stderr) : ojson(nullptr)},
                             {"within_tolerance", t.within_tolerance}});
   }
   j["targets"] = targets;
   return j;
-}
-
-std::string validation_markdown(const ValidationResult& v, bool search_hit) {
-  std::ostringstream s;
-  s << "## Validation on fresh specimens\n\n";
-  if (!v.run) {
-    s << "Not run (" << v.message << ").\n";
-    return s.str();
-  }
-  s << "The calibrated material on seeds";
-  for (uint64_t x : v.seeds) s << " " << x;
-  s << " (not used by the search), the campaign's suite: " << v.tests_converged << " of " << v.tests_run
-    << " tests converged";
-  if (v.tests_rerun_dt > 0) s << ", " << v.tests_rerun_dt << " rerun at a smaller dt";
-  s << ", " << std::lround(v.wall_time_s) << " s.\n\n";
-  s << "| target | value | mean over the seeds | std | std. error | within 2 std. errors | within the tolerance |\n";
-  s << "|---|---|---|---|---|---|---|\n";
-  for (const TargetValidation& t : v.targets) {
-    s << "| " << t.observable << " | " << shown(t.target, t.unit) << " +- " << shown(t.tolerance, t.unit)
-      << " | " << shown(t.spread.mean, t.unit) << " (" << t.spread.count << " seeds) | "
-      << shown(t.spread.std_dev, t.unit) << " | " << shown(t.spread.std_error, t.unit) << " | "
-      << (t.within_known ? (t.within_two_stderr ? "yes" : "**no**") : "unknown") << " | "
-      << (t.within_tolerance ? "yes" : "no") << " |\n";
-  }
-  s << "\n";
-  if (v.all_within_two_stderr) {
-    s << "Every target lies within two standard errors of the fresh specimens' mean.\n";
-  } else if (search_hit) {
-    s << "**The calibration hit its targets on its own seeds but not on fresh ones**: the targets "
-         "marked no (or unknown) lie outside two standard errors of the mean over the validation "
-         "seeds, i.e. the hit was a property of the search's specimens. Search on several seeds "
-         "([suite] seeds) to calibrate the material rather than one specimen.\n";
-  } else {
-    s << "Not every target lies within two standard errors of the fresh specimens' mean (the search "
-         "did not hit them on its own seeds either).\n";
-  }
-  return s.str();
 }
 
 }  // namespace demcal::calibration

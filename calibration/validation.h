@@ -12,7 +12,7 @@
 //
 // Usage:
 //   const ValidationResult v = validate(material, campaign.suite, campaign.targets, {101, 102}, 0);
-//   summary["validation"] = validation_json(v);
+//   summary["validation"] = validation_json(v);   // report.md: campaign_report.cpp
 #pragma once
 
 #include <cstdint>
@@ -66,9 +66,5 @@ ValidationResult validate(const biaxial::DemMaterial& material, const BiaxialSui
 /// summary.json's "validation": seeds, status, and per target its values, mean, std, stderr,
 /// within_two_stderr (null when not known) and within_tolerance.
 nlohmann::ordered_json validation_json(const ValidationResult& v);
-
-/// The report's section: a table per target and one plain sentence on the outcome, saying so
-/// when the search hit its targets on its own seeds (`search_hit`) but not on fresh ones.
-std::string validation_markdown(const ValidationResult& v, bool search_hit);
 
 }  // namespace demcal::calibration

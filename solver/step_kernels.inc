@@ -188,7 +188,7 @@ void World::compute_pair_forces() {
           const Vec2 dx = q - xi;  // from the particle to the wall
           const double d2 = dot(dx, dx);
           // A centre beyond a one-sided wall (line_wall.h) is pushed back along its normal.
-          const bool crossed = w.side != 0 && crossed_wall(w, xi);
+          const bool crossed = crossed_wall(w, xi);  // false at once for a two-sided wall
           if (!crossed && (d2 >= ri * ri || d2 == 0.0)) {
             wc_shear_[c] = 0.0;
             if constexpr (kRolling) wc_roll_[c] = 0.0;
