@@ -63,6 +63,15 @@ void check_sane(const LabResult& r) {
 // A suite result of one seed (7) made by hand: tests at 10, 20 and 40 MPa on the envelope
 // c = 10 MPa, phi = 30 deg (sigma_1 = 3 sigma_3 + 2 c sqrt(3)), residuals on c = 2 MPa,
 // phi = 30 deg, each ending with its termination; the envelopes fitted as the suite does.
+// The seed's envelopes fitted again to its tests' (changed) peaks and residuals.
+void refit_envelopes(BiaxialSuiteResult& s) {
+  std::vector<StrengthTestResult> states;
+  for (const SuiteTest& t : s.tests)
+    states.push_back({t.confining_pressure, t.confining_pressure + t.result.peak_deviator,
+                      t.confining_pressure + t.result.residual_deviator});
+  s.seeds[0].envelopes = demcal::calibration::fit_peak_and_residual(states);
+}
+
 BiaxialSuiteResult synthetic_suite(const std::vector<Termination>& terminations) {
   const std::vector<double> pressures = {10e6, 20e6, 40e6};
   BiaxialSuiteResult s;
@@ -303,13 +312,8 @@ TEST_CASE("biaxial lab test: the terminations map onto the family's statuses", "
   SECTION("no envelope, or a property not measured: kNotFinished") {
     BiaxialSuiteResult s = synthetic_suite({T::kConverged, T::kConverged, T::kConverged});
     // Peaks falling with the pressure: no friction angle.
-    std::vector<StrengthTestResult> states;
-    for (SuiteTest& t : s.tests) {
-      t.result.peak_deviator = 100e6 - t.confining_pressure * 2.0;
-      states.push_back({t.confining_pressure, t.confining_pressure + t.result.peak_deviator,
-                        t.confining_pressure + t.result.residual_deviator});
-    }
-    s.seeds[0].envelopes = demcal::calibration::fit_peak_and_residual(states);
+    for (SuiteTest& t : s.tests) t.result.peak_deviator = 100e6 - t.confining_pressure * 2.0;
+    refit_envelopes(s);
     LabResult r = biaxial_lab_result(s, 0);
     check_sane(r);
     CHECK(r.status == LabResult::kNotFinished);
@@ -324,13 +328,8 @@ TEST_CASE("biaxial lab test: the terminations map onto the family's statuses", "
   }
   SECTION("a residual envelope that cannot be fitted only drops the residual properties") {
     BiaxialSuiteResult s = synthetic_suite({T::kConverged, T::kConverged, T::kConverged});
-    std::vector<StrengthTestResult> states;
-    for (SuiteTest& t : s.tests) {
-      t.result.residual_deviator = 100e6 - t.confining_pressure * 2.0;
-      states.push_back({t.confining_pressure, t.confining_pressure + t.result.peak_deviator,
-                        t.confining_pressure + t.result.residual_deviator});
-    }
-    s.seeds[0].envelopes = demcal::calibration::fit_peak_and_residual(states);
+    for (SuiteTest& t : s.tests) t.result.residual_deviator = 100e6 - t.confining_pressure * 2.0;
+    refit_envelopes(s);
     const LabResult r = biaxial_lab_result(s, 0);
     check_sane(r);
     CHECK(r.ok());
