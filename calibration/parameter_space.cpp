@@ -39,6 +39,7 @@ Field field(DemMaterial& m, const std::string& name) {
   if (name == "bonds.shear_modulus") return {&m.bond.shear_modulus};
   if (name == "bonds.tensile_strength") return {&m.bond.tensile_strength};
   if (name == "bonds.shear_strength") return {&m.bond.shear_strength};
+  if (name == "bonds.compressive_strength") return {&m.bond.compressive_strength};
   if (name == "bonds.radius_multiplier") return {&m.bond.radius_multiplier};
   if (name == "bonds.normal_stiffness") return {&m.bond.normal_stiffness_area};
   if (name == "bonds.shear_stiffness") return {&m.bond.shear_stiffness_area};
@@ -79,6 +80,7 @@ const std::vector<MaterialParameterInfo>& material_parameter_names() {
       {"bonds.shear_modulus", "Pa", "bond shear modulus G_b (contact bond)"},
       {"bonds.tensile_strength", "Pa", "bond tensile strength T (both bond models)"},
       {"bonds.shear_strength", "Pa", "bond shear strength C (contact bond)"},
+      {"bonds.compressive_strength", "Pa", "bond compressive strength S (contact bond; 0 = never crushed)"},
       {"bonds.radius_multiplier", "-", "cement radius / smaller radius lambda (parallel bond)"},
       {"bonds.normal_stiffness", "Pa/m", "normal stiffness per area kn_bar (parallel bond)"},
       {"bonds.shear_stiffness", "Pa/m", "shear stiffness per area ks_bar (parallel bond)"},
@@ -128,7 +130,8 @@ bool parameter_applies(const DemMaterial& m, const std::string& name, std::strin
               std::string(hertz ? "Hertz-Mindlin" : "linear with given springs (contact.normal_stiffness)"));
   if (name.rfind("bonds.", 0) == 0 && !m.bonded)
     return no("the material has no bonds ([bonds] model = \"none\"): " + name + " does nothing");
-  if ((name == "bonds.youngs_modulus" || name == "bonds.shear_modulus" || name == "bonds.shear_strength") && parallel)
+  if ((name == "bonds.youngs_modulus" || name == "bonds.shear_modulus" || name == "bonds.shear_strength" ||
+       name == "bonds.compressive_strength") && parallel)
     return no(name + " is a contact-bond constant; this material has parallel bonds (bonds.normal_stiffness, "
               "shear_stiffness, cohesion, friction_angle_deg, radius_multiplier)");
   if ((name == "bonds.radius_multiplier" || name == "bonds.normal_stiffness" || name == "bonds.shear_stiffness" ||

@@ -36,6 +36,8 @@ bool BondParameters::IsValid(std::string* error) const {
     return fail("bond tensile_strength must be >= 0 and finite");
   if (!(shear_strength >= 0.0) || !std::isfinite(shear_strength))
     return fail("bond shear_strength must be >= 0 and finite");
+  if (!(compressive_strength >= 0.0) || !std::isfinite(compressive_strength))
+    return fail("bond compressive_strength must be >= 0 and finite (0: never crushed)");
   return true;
 }
 
@@ -53,6 +55,7 @@ Bond make_bond(int32_t i, int32_t j, double r_i, double r_j, double distance,
   b.shear_stiffness = p.shear_modulus * area / b.length;
   b.max_tension = p.tensile_strength * area;
   b.max_shear = p.shear_strength * area;
+  b.max_compression = p.model == BondModel::kContact ? p.compressive_strength * area : 0.0;
   b.coulomb = p.shear_criterion == BondShearCriterion::kCoulomb;
   b.add_contact_shear = p.shear_spring == BondShearSpring::kBondAndContact;
   return b;

@@ -5,8 +5,9 @@
 // r_a + r_b (default) or the centre distance at bonding, and its springs are
 //   K_n = E_b A / L [N/m] (tension only; compression uses the contact law), K_s = G_b A / L [N/m]
 // (incremental shear, no Coulomb limit while intact). It breaks permanently when
-//   tension: K_n (d - L) >= T A,     shear: |F_s| >= C A   (or C A + mu F_n, an option).
-// After breaking the pair is an ordinary frictional contact; a bond never re-forms.
+//   tension: K_n (d - L) >= T A,     shear: |F_s| >= C A   (or C A + mu F_n, an option),
+// and, only when a compressive strength S is given, compression: F_n >= S A (F_n the contact
+// law's normal force, compression positive; the bond is crushed). After breaking the pair is an ordinary frictional contact; a bond never re-forms.
 //
 // That is the contact bond (BondModel::kContact, the paper's). The parallel bond
 // (BondModel::kParallel, Potyondy & Cundall 2004; solver/contact/parallel_bond.h) is a cement
@@ -50,6 +51,9 @@ struct BondParameters {
   BondLength length = BondLength::kSumOfRadii;
   BondShearCriterion shear_criterion = BondShearCriterion::kStrength;
   BondShearSpring shear_spring = BondShearSpring::kBond;
+  /// S [Pa], > 0: the contact bond breaks (is crushed) when the pair's compressive normal
+  /// force reaches S A; 0 (default): a bond never breaks in compression (the paper).
+  double compressive_strength = 0.0;
 
   BondModel model = BondModel::kContact;
   // Parallel bond (PFC linearpbond): cement radius R = radius_multiplier r_min, section
@@ -75,13 +79,16 @@ struct Bond {
   double shear_stiffness = 0.0;   ///< K_s [N/m]
   double max_tension = 0.0;     ///< T A [N]
   double max_shear = 0.0;       ///< C A [N]
+  double max_compression = 0.0; ///< S A [N]; 0: never breaks in compression
   bool coulomb = false;         ///< shear limit C A + mu max(F_n, 0) instead of C A
   bool add_contact_shear = false;  ///< shear stiffness K_s + k_t (BondShearSpring::kBondAndContact)
   bool intact = true;
 };
 
-enum class BreakMode : uint8_t { kTension = 0, kShear = 1 };
-inline const char* to_string(BreakMode m) { return m == BreakMode::kTension ? "tension" : "shear"; }
+enum class BreakMode : uint8_t { kTension = 0, kShear = 1, kCompression = 2 };
+inline const char* to_string(BreakMode m) {
+  return m == BreakMode::kTension ? "tension" : m == BreakMode::kShear ? "shear" : "compression";
+}
 
 /// One recorded bond failure.
 struct BondBreak {

@@ -65,7 +65,12 @@ void put_bonds(std::ostream& o, const std::vector<Bond>& bonds) {
     put(o, b.shear_stiffness);
     put(o, b.max_tension);
     put(o, b.max_shear);
-    put<uint8_t>(o, b.coulomb ? 1 : 0);
+    // Flags: bit 0 the Coulomb criterion, bit 1 the bond-and-contact shear spring, bit 2 a
+    // compressive strength (its S A follows). A paper bond writes 0 or 1, as before.
+    const bool crush = b.max_compression > 0.0;
+    put<uint8_t>(o, static_cast<uint8_t>((b.coulomb ? 1 : 0) | (b.add_contact_shear ? 2 : 0) |
+                                         (crush ? 4 : 0)));
+    if (crush) put(o, b.max_compression);
     put<uint8_t>(o, b.intact ? 1 : 0);
   }
 }
@@ -81,7 +86,11 @@ std::vector<Bond> get_bonds(std::istream& in) {
     b.shear_stiffness = get<double>(in);
     b.max_tension = get<double>(in);
     b.max_shear = get<double>(in);
-    b.coulomb = get<uint8_t>(in) != 0;
+    const uint8_t flags = get<uint8_t>(in);
+    if (flags > 7) throw std::runtime_error("checkpoint is corrupt (bond flags)");
+    b.coulomb = (flags & 1) != 0;
+    b.add_contact_shear = (flags & 2) != 0;
+    if (flags & 4) b.max_compression = get<double>(in);
     b.intact = get<uint8_t>(in) != 0;
   }
   return v;
@@ -107,7 +116,9 @@ std::vector<BondBreak> get_breaks(std::istream& in) {
     b.i = get<int32_t>(in);
     b.j = get<int32_t>(in);
     b.position = get<Vec2>(in);
-    b.mode = get<uint8_t>(in) == 0 ? BreakMode::kTension : BreakMode::kShear;
+    const uint8_t mode = get<uint8_t>(in);
+    if (mode > 2) throw std::runtime_error("checkpoint is corrupt (break mode)");
+    b.mode = static_cast<BreakMode>(mode);
   }
   return v;
 }

@@ -398,6 +398,25 @@ TEST_CASE("the contact bond's shear spring: bond (default, not written) or bond_
   check_error(replaced(kBase, strength, strength + "shear_spring = \"contact\"\n"), "bonds.shear_spring", 14);
 }
 
+TEST_CASE("the contact bond's compressive strength: absent (never crushed, not written) or > 0", "[material]") {
+  const std::string strength = "shear_strength = 2.0e7\n";  // line 13 of kBase
+  const DemMaterial plain = parse_material(kBase, kFile);
+  CHECK(plain.bond.compressive_strength == 0.0);
+  CHECK(written(plain).find("compressive_strength") == std::string::npos);
+  const DemMaterial m = parse_material(replaced(kBase, strength, strength + "compressive_strength = 5.0e7\n"), kFile);
+  CHECK(m.bond.compressive_strength == 5.0e7);
+  CHECK(m.bond_parameters(90.0).compressive_strength == 5.0e7);
+  CHECK_FALSE(m == plain);
+  CHECK(written(m).find("compressive_strength = 5e+07") != std::string::npos);
+  CHECK(parse_material(written(m), kFile) == m);
+  check_error(replaced(kBase, strength, strength + "compressive_strength = 0.0\n"), "bonds.compressive_strength", 14);
+  check_error(replaced(kBase, strength, strength + "compressive_strength = -1.0\n"), "bonds.compressive_strength", 14);
+  // Not a key of the parallel bond.
+  const std::string parallel = replaced(kBase, kContactBondLines, kParallelBondLines);
+  const std::string last = "friction_angle_deg = 30.0\n";
+  check_error(replaced(parallel, last, last + "compressive_strength = 5.0e7\n"), "bonds.compressive_strength", 16);
+}
+
 TEST_CASE("scene files take the new material, mass and bond keys", "[material][scene]") {
   const std::string scene = R"([simulation]
 mass_model = "areal"

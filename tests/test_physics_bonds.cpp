@@ -15,6 +15,7 @@
 // and a break found there is recorded with that step number (BondBreak::step).
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <utility>
 
 #include <catch2/catch.hpp>
@@ -308,6 +309,94 @@ TEST_CASE("Bond shear spring in parallel with the contact's: K_s + k_t in compre
       }
     }
   }
+}
+
+TEST_CASE("A bond with a compressive strength is crushed when F_n reaches S A, never without one",
+          "[physics]") {
+  // The pair is pushed together at 0.13 m/s (6.5 mm per step). Intact, the contact law gives the
+  // Hertz force F_n(U_n); with bonds.compressive_strength S the bond breaks at the first step
+  // whose F_n >= S A (mode compression), and afterwards the pair is an ordinary contact.
+  // S = 1e8 Pa: S A = 1.13e12 N, reached at U_n = 10.2 m (about 1570 steps).
+  const double v = 0.13;
+  const double c_n = hertz::normal_constant(2.9e9, 0.2);
+  const double r_tilde = hertz::brief_radius(kRa, kRb);
+  const double area = M_PI * kRa * kRa;
+  for (double strength : {0.0, 1.0e8}) {
+    DYNAMIC_SECTION("S = " << strength) {
+      World w = make_pair(kL, {-v, 0.0});
+      BondRule rule;
+      rule.parameters = paper_bond();
+      rule.parameters.compressive_strength = strength;
+      REQUIRE(w.create_bonds(rule) == 1);
+      REQUIRE(w.bonds()[0].max_compression == strength * area);
+      int64_t expected = -1;  // first step whose force reaches S A
+      while (w.bond_breaks().empty() && w.step_count() < 2500) {
+        const double un = kL - w.positions()[1].x;
+        const double fn = un > 0.0 ? hertz::normal_force(c_n, r_tilde, un) : 0.0;
+        if (strength > 0.0 && expected < 0 && fn >= strength * area) expected = w.step_count();
+        step_ok(w);
+        if (w.bond_breaks().empty()) REQUIRE(force_on_mover(w).x == Approx(fn).epsilon(1e-12).margin(1e-3));
+      }
+      if (strength == 0.0) {
+        // 2500 steps = 16 m of overlap, F_n = 2.4e12 N (twice the other section's S A): intact.
+        CHECK(w.bond_breaks().empty());
+        CHECK(w.bonds_intact() == 1);
+      } else {
+        REQUIRE(w.bond_breaks().size() == 1);
+        const BondBreak& b = w.bond_breaks()[0];
+        CHECK(b.mode == BreakMode::kCompression);
+        CHECK(std::string(to_string(b.mode)) == "compression");
+        CHECK(b.step == expected);
+        CHECK(expected > 1000);
+        CHECK(w.bonds_intact() == 0);
+        // Broken: pulled apart, the pair carries no tension.
+        w.groups()[w.find_group("mover")].velocity = Vec2{v, 0.0};
+        for (int k = 0; k < 3000 && w.positions()[1].x < kL + 1.0; ++k) step_ok(w);
+        REQUIRE(w.positions()[1].x > kL + 0.5);
+        step_ok(w);
+        CHECK(force_on_mover(w) == Vec2{});
+      }
+    }
+  }
+}
+
+TEST_CASE("A checkpoint keeps every bond rule: Coulomb, bond-and-contact spring, compressive strength",
+          "[physics]") {
+  // The bond flags and S A go into the checkpoint (before, the bond-and-contact spring was lost on
+  // resume); a paper bond's record is what it was (flag byte 0, no S A).
+  World w = make_pair(kL - 2.0, {0.0, 0.01}, 1e-4);
+  BondRule rule;
+  rule.parameters = paper_bond(BondShearCriterion::kCoulomb);
+  rule.parameters.shear_spring = BondShearSpring::kBondAndContact;
+  rule.parameters.compressive_strength = 3.0e8;
+  rule.gap_tolerance = 1.0;
+  REQUIRE(w.create_bonds(rule) == 1);
+  for (int k = 0; k < 10; ++k) step_ok(w);
+  std::stringstream checkpoint;
+  w.save_state(checkpoint);
+  // Restored into a world bonded by the plain paper rule: the rule's flags come from the file.
+  World restored = make_pair(kL - 2.0, {0.0, 0.01}, 1e-4);
+  BondRule plain;
+  plain.parameters = paper_bond();
+  plain.gap_tolerance = 1.0;
+  REQUIRE(restored.create_bonds(plain) == 1);
+  REQUIRE_FALSE(restored.bonds()[0].add_contact_shear);
+  checkpoint.seekg(0);
+  restored.load_state(checkpoint);
+  REQUIRE(restored.bonds().size() == 1);
+  const Bond& a = w.bonds()[0];
+  const Bond& b = restored.bonds()[0];
+  CHECK(b.coulomb);
+  CHECK(b.add_contact_shear);
+  CHECK(b.max_compression == a.max_compression);
+  CHECK(b.max_compression == 3.0e8 * M_PI * kRa * kRa);
+  // The two continue bitwise alike.
+  for (int k = 0; k < 10; ++k) {
+    step_ok(w);
+    step_ok(restored);
+  }
+  CHECK(w.contact_forces()[1] == restored.contact_forces()[1]);
+  CHECK(w.positions()[1] == restored.positions()[1]);
 }
 
 }  // namespace demcal

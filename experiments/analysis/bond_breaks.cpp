@@ -32,7 +32,7 @@ std::vector<BreakBin> make_bins(int n, const BondBreakOptions& o) {
 
 void add(BreakBin* b, BreakMode mode) {
   ++b->breaks;
-  (mode == BreakMode::kTension ? b->tension : b->shear) += 1;
+  if (mode != BreakMode::kCompression) (mode == BreakMode::kTension ? b->tension : b->shear) += 1;
 }
 
 void accumulate(std::vector<BreakBin>* bins) {
@@ -46,7 +46,9 @@ void accumulate(std::vector<BreakBin>* bins) {
 
 }  // namespace
 
-const char* to_string(BreakMode mode) { return mode == BreakMode::kTension ? "tension" : "shear"; }
+const char* to_string(BreakMode mode) {
+  return mode == BreakMode::kTension ? "tension" : mode == BreakMode::kShear ? "shear" : "compression";
+}
 
 bool read_bond_breaks(const std::filesystem::path& file, std::vector<BondBreakRecord>* records,
                       std::string* error) {
@@ -85,10 +87,12 @@ bool read_bond_breaks(const std::filesystem::path& file, std::vector<BondBreakRe
       r.mode = BreakMode::kTension;
     else if (mode == "shear")
       r.mode = BreakMode::kShear;
+    else if (mode == "compression")
+      r.mode = BreakMode::kCompression;
     else {
       std::string what = "'";
       what += mode;
-      what += "' is not a mode (tension or shear)";
+      what += "' is not a mode (tension, shear or compression)";
       return fail("mode", col[7], what);
     }
     records->push_back(r);
@@ -161,7 +165,7 @@ BondBreakCounts count_bond_breaks(const std::vector<BondBreakRecord>& records,
     const int k = break_bin(r.step, o.shortening_per_step_m, o.bin_shortening_m);
     add(&c.bins[k], r.mode);
     ++c.breaks;
-    (r.mode == BreakMode::kTension ? c.tension : c.shear) += 1;
+    (r.mode == BreakMode::kTension ? c.tension : r.mode == BreakMode::kShear ? c.shear : c.compression) += 1;
     for (MonitoringSeries& m : c.monitoring) {
       const Vec2 d = r.position - m.point.position;
       if (dot(d, d) <= r2) add(&m.bins[k], r.mode);
@@ -177,6 +181,7 @@ nlohmann::ordered_json BondBreakCounts::to_json() const {
   j["breaks"] = breaks;
   j["tension"] = tension;
   j["shear"] = shear;
+  if (compression > 0) j["compression"] = compression;
   j["bin_shortening_km"] = bin_shortening_m / 1000.0;
   nlohmann::ordered_json per = nlohmann::ordered_json::array();
   for (const BreakBin& b : bins)

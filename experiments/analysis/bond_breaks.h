@@ -37,8 +37,10 @@
 
 namespace demcal::analysis {
 
-enum class BreakMode { kTension, kShear };
-const char* to_string(BreakMode mode);  ///< "tension" / "shear"
+/// kCompression: a bond crushed by a compressive strength (bonds.compressive_strength); the
+/// tables count it in `breaks` only (breaks - tension - shear), the JSON as "compression".
+enum class BreakMode { kTension, kShear, kCompression };
+const char* to_string(BreakMode mode);  ///< "tension" / "shear" / "compression"
 
 struct BondBreakRecord {
   int64_t step = 0;
@@ -89,7 +91,7 @@ struct MonitoringSeries {
 struct BondBreakCounts {
   std::vector<BreakBin> bins;
   std::vector<MonitoringSeries> monitoring;
-  int64_t breaks = 0, tension = 0, shear = 0;
+  int64_t breaks = 0, tension = 0, shear = 0, compression = 0;
   double bin_shortening_m = 0.0, monitoring_radius_m = 0.0;
   nlohmann::ordered_json to_json() const;
 };

@@ -85,7 +85,7 @@ Curve breaks_table(const World& world, std::size_t from) {
   for (std::size_t k = from; k < breaks.size(); ++k) {
     const BondBreak& b = breaks[k];
     c.rows.push_back({static_cast<double>(b.step), b.position.x, b.position.y,
-                      b.mode == BreakMode::kTension ? 0.0 : 1.0});
+                      static_cast<double>(static_cast<int>(b.mode))});
   }
   return c;
 }
@@ -102,6 +102,7 @@ Curve particles_table(const World& world) {
 
 void count_breaks(const World& world, std::size_t& seen, int64_t& tension, int64_t& shear) {
   const auto& breaks = world.bond_breaks();
+  // A crushed bond (compression) counts with the shear failures here (the lab tables' two columns).
   for (; seen < breaks.size(); ++seen) (breaks[seen].mode == BreakMode::kTension ? tension : shear) += 1;
 }
 

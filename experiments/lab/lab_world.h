@@ -20,7 +20,7 @@
 // Tables (lab_test.h Curve, written by write_lab_outputs):
 //   breaks:    step[-], x[m], y[m], mode[-]   every bond break since the bonding: the World
 //              step before which it broke, the contact point (midpoint of the centres) and
-//              the mode, 0 = tension, 1 = shear;
+//              the mode, 0 = tension, 1 = shear, 2 = compression (crushed);
 //   particles: x[m], y[m], radius[m]          the active particles at the end.
 #pragma once
 

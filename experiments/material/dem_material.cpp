@@ -139,7 +139,8 @@ bool DemMaterial::operator==(const DemMaterial& o) const {
   if (a.model == BondModel::kContact) {
     same = same && a.youngs_modulus == b.youngs_modulus && a.shear_modulus == b.shear_modulus &&
            a.shear_strength == b.shear_strength && a.length == b.length &&
-           a.shear_criterion == b.shear_criterion && a.shear_spring == b.shear_spring;
+           a.shear_criterion == b.shear_criterion && a.shear_spring == b.shear_spring &&
+           a.compressive_strength == b.compressive_strength;
   } else {
     same = same && a.radius_multiplier == b.radius_multiplier &&
            a.normal_stiffness_area == b.normal_stiffness_area &&

@@ -103,8 +103,9 @@ void read_bonds(TableReader t, DemMaterial& m) {
   const std::string model = t.choice_or("model", "contact", {"contact", "parallel", "none"});
   if (model == "none") {
     reject_keys(t, {"youngs_modulus", "shear_modulus", "tensile_strength", "shear_strength", "length",
-                    "shear_criterion", "shear_spring", "radius_multiplier", "normal_stiffness", "shear_stiffness",
-                    "cohesion", "friction_angle_deg", "thickness", "gap_tolerance"},
+                    "shear_criterion", "shear_spring", "compressive_strength", "radius_multiplier",
+                    "normal_stiffness", "shear_stiffness", "cohesion", "friction_angle_deg", "thickness",
+                    "gap_tolerance"},
                 "is a bond key; model = \"none\" (an unbonded granular material) takes no other key");
     m.bonded = false;
     return;
@@ -132,10 +133,13 @@ void read_bonds(TableReader t, DemMaterial& m) {
     b.shear_spring = t.choice_or("shear_spring", "bond", {"bond", "bond_and_contact"}) == "bond"
                          ? BondShearSpring::kBond
                          : BondShearSpring::kBondAndContact;
+    // Absent: never crushed (the paper). Given: > 0, the bond breaks when F_n >= S A.
+    b.compressive_strength = 0.0;
+    if (t.has("compressive_strength")) b.compressive_strength = positive(t, "compressive_strength", "Pa");
   } else {
     b.model = BondModel::kParallel;
     reject_keys(t, {"youngs_modulus", "shear_modulus", "shear_strength", "length", "shear_criterion",
-                    "shear_spring"},
+                    "shear_spring", "compressive_strength"},
                 "is a key of the contact bond; the parallel bond takes radius_multiplier, "
                 "normal_stiffness, shear_stiffness [Pa/m], tensile_strength, cohesion [Pa], "
                 "friction_angle_deg [deg] and thickness [m]");
@@ -353,6 +357,8 @@ void write_material(const DemMaterial& m, std::ostream& out, const std::string& 
     // byte for byte what they were.
     if (b.shear_spring == BondShearSpring::kBondAndContact)
       line("shear_spring", quoted("bond_and_contact"), "K_s + k_t of the contact law in compression");
+    if (b.compressive_strength > 0.0)
+      line("compressive_strength", number(b.compressive_strength), "S [Pa]; crushed when F_n >= S A");
   } else {
     out << "\n[bonds]  # parallel bonds, created after preparation (solver/bond.h, docs/materials.md)\n";
     line("model", quoted("parallel"), "cement of radius R = lambda r_min beside the contact");

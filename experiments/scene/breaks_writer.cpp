@@ -26,14 +26,14 @@ std::string BreaksWriter::rows(const World& world, std::size_t from) {
     out += ',';
     out += to_string(b.mode);
     out += '\n';
-    (b.mode == BreakMode::kTension ? tension_ : shear_) += 1;
+    (b.mode == BreakMode::kTension ? tension_ : b.mode == BreakMode::kShear ? shear_ : compression_) += 1;
   }
   return out;
 }
 
 void BreaksWriter::start(const World& world) {
   out_.close();
-  tension_ = shear_ = 0;
+  tension_ = shear_ = compression_ = 0;
   write_file_atomically(file_, "step,time[s],bond,i,j,x[m],y[m],mode\n" + rows(world, 0));
   written_ = world.bond_breaks().size();
   out_.open(file_, std::ios::binary | std::ios::app);

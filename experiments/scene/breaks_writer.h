@@ -26,7 +26,8 @@ class BreaksWriter {
 
   int64_t tension() const { return tension_; }
   int64_t shear() const { return shear_; }
-  int64_t total() const { return tension_ + shear_; }
+  int64_t compression() const { return compression_; }  ///< crushed bonds (a compressive strength)
+  int64_t total() const { return tension_ + shear_ + compression_; }
 
  private:
   std::string rows(const World& world, std::size_t from);
@@ -34,7 +35,7 @@ class BreaksWriter {
   std::filesystem::path file_;
   std::ofstream out_;
   std::size_t written_ = 0;
-  int64_t tension_ = 0, shear_ = 0;
+  int64_t tension_ = 0, shear_ = 0, compression_ = 0;
 };
 
 }  // namespace demcal::scene

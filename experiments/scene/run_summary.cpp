@@ -48,6 +48,8 @@ std::string RunSummary::BriefReport() const {
                   static_cast<long long>(bonds_broken), static_cast<long long>(bonds_broken_tension),
                   static_cast<long long>(bonds_broken_shear));
     s += buf;
+    if (bonds_broken_compression > 0)
+      s += "       " + std::to_string(bonds_broken_compression) + " of them crushed (compression)\n";
   }
   s += "output: " + output_dir.string() + "\n";
   return s;
@@ -95,6 +97,7 @@ nlohmann::ordered_json RunSummary::ToJson() const {
   j["bonds_broken"] = bonds_broken;
   j["bonds_broken_tension"] = bonds_broken_tension;
   j["bonds_broken_shear"] = bonds_broken_shear;
+  if (bonds_broken_compression > 0) j["bonds_broken_compression"] = bonds_broken_compression;
   j["neighbour_rebuilds"] = neighbour_rebuilds;
   j["groups"] = groups;
   return j;

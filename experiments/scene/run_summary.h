@@ -60,6 +60,7 @@ struct RunSummary {
   int64_t bonds_broken = 0;
   int64_t bonds_broken_tension = 0;
   int64_t bonds_broken_shear = 0;
+  int64_t bonds_broken_compression = 0;  ///< crushed (a compressive strength); in JSON when > 0
   int64_t neighbour_rebuilds = 0;   ///< by this run (a resumed run counts from its start)
   std::vector<std::string> groups;  ///< group names in index order (the VTK group values)
 

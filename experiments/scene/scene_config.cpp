@@ -534,8 +534,12 @@ class SceneReader {
                                   "strength"
                               ? BondShearCriterion::kStrength
                               : BondShearCriterion::kCoulomb;
+      p.compressive_strength = b->number_or("compressive_strength", 0.0, "Pa");
+      if (!(p.compressive_strength >= 0.0))
+        b->fail("compressive_strength", "must be >= 0 [Pa] (0: never crushed)");
     } else {
-      reject({"youngs_modulus", "shear_modulus", "shear_strength", "length", "shear_criterion"},
+      reject({"youngs_modulus", "shear_modulus", "shear_strength", "length", "shear_criterion",
+              "compressive_strength"},
              "is a key of the contact bond, not of the parallel bond (model = \"parallel\")");
       p.model = BondModel::kParallel;
       p.radius_multiplier = b->number_or("radius_multiplier", 1.0, "-");

@@ -228,6 +228,7 @@ RunSummary SceneRunner::Run() {
   summary.bonds_broken = breaks.total();
   summary.bonds_broken_tension = breaks.tension();
   summary.bonds_broken_shear = breaks.shear();
+  summary.bonds_broken_compression = breaks.compression();
   summary.neighbour_rebuilds = world.rebuild_count() - rebuilds_at_start;
   for (const Group& g : world.groups()) summary.groups.push_back(g.name);
   if (summary.ok())

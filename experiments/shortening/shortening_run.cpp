@@ -97,6 +97,7 @@ nlohmann::ordered_json ShorteningSummary::ToJson() const {
   j["bonds_intact"] = bonds_intact;
   j["bonds_broken_tension"] = bonds_broken_tension;
   j["bonds_broken_shear"] = bonds_broken_shear;
+  if (bonds_broken_compression > 0) j["bonds_broken_compression"] = bonds_broken_compression;
   j["thickness_m"] = json_number(thickness_m);
   j["settling_time_s"] = json_number(settling_time_s);
   j["settling_particle_steps_per_second"] = json_number(settling_particle_steps_per_second);
@@ -129,11 +130,14 @@ std::string ShorteningSummary::BriefReport() const {
                 static_cast<long long>(rock_particles), static_cast<long long>(rock_active),
                 static_cast<long long>(rock_particles - rock_active - eroded_from_pile),
                 static_cast<long long>(bonds_created),
-                static_cast<long long>(bonds_broken_tension + bonds_broken_shear),
+                static_cast<long long>(bonds_broken_tension + bonds_broken_shear +
+                                       bonds_broken_compression),
                 static_cast<long long>(bonds_broken_tension),
                 static_cast<long long>(bonds_broken_shear), stepping_time_s,
                 particle_steps_per_second, output_time_s, settling_time_s, wall_time_s);
   std::string s = b;
+  if (bonds_broken_compression > 0)
+    s += "  of the broken bonds " + std::to_string(bonds_broken_compression) + " were crushed (compression)\n";
   if (surface_processes)
     s += "  surface: " + std::to_string(surface_events) + " events, " +
          std::to_string(particles_deposited) + " grains deposited, " +
@@ -585,6 +589,7 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
   sum.bonds_intact = world.bonds_intact();
   sum.bonds_broken_tension = breaks.tension();
   sum.bonds_broken_shear = breaks.shear();
+  sum.bonds_broken_compression = breaks.compression();
   sum.output_time_s = output_time;
   sum.stepping_time_s = std::max(0.0, loop - output_time);
   sum.particle_steps_per_second = sum.stepping_time_s > 0 ? particle_steps / sum.stepping_time_s : 0;

@@ -62,6 +62,7 @@ struct ShorteningSummary {
   int64_t rock_active = 0;            ///< at the end
   int64_t wall_particles = 0;
   int64_t bonds_created = 0, bonds_intact = 0, bonds_broken_tension = 0, bonds_broken_shear = 0;
+  int64_t bonds_broken_compression = 0;  ///< crushed bonds (a compressive strength); JSON when > 0
   double thickness_m = 0.0;
   double settling_time_s = 0.0;       ///< generation and settling (0 for --from or --resume)
   double settling_particle_steps_per_second = 0.0;

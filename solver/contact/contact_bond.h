@@ -4,7 +4,8 @@
 // Bond::add_contact_shear, K_s + k_t: in parallel with the contact law's tangential spring k_t,
 // 0 when the pair is apart), no moment.
 //   tension:  K_n (d - L) >= T A  breaks in tension;
-//   shear:    |F_s + K_s vt dt| >= C A (or C A + mu max(F_n, 0), the Coulomb criterion).
+//   shear:    |F_s + K_s vt dt| >= C A (or C A + mu max(F_n, 0), the Coulomb criterion);
+//   compression (only with Bond::max_compression > 0): F_n >= S A, F_n the contact's force.
 // Stateless: the bond's constants are in Bond, its shear force is the pair's stored F_s.
 #pragma once
 
@@ -34,12 +35,15 @@ inline BondStep contact_bond_step(const Bond& bd, double d, double vt, double dt
   const bool broke_t = tension >= bd.max_tension;
   const double shear_limit = bd.coulomb ? bd.max_shear + mu * (fn > 0.0 ? fn : 0.0) : bd.max_shear;
   const bool broke_s = std::abs(fs_bond) >= shear_limit;
-  if (!broke_t && !broke_s) {
+  const bool broke_c = bd.max_compression > 0.0 && fn >= bd.max_compression;
+  if (!broke_t && !broke_s && !broke_c) {
     fn -= tension;
     fs = fs_bond;
     return BondStep{true, BreakMode::kTension};
   }
-  return BondStep{false, broke_t ? BreakMode::kTension : BreakMode::kShear};
+  return BondStep{false, broke_t   ? BreakMode::kTension
+                         : broke_s ? BreakMode::kShear
+                                   : BreakMode::kCompression};
 }
 
 }  // namespace demcal::contact
