@@ -178,6 +178,58 @@ TEST_CASE("random fill: no overlaps, inside the region, sizes 1:1, reproducible,
   CHECK_FALSE(random_fill({{0, 0}, {100, 100}}, sizes, 10, 10, 1).ok());
 }
 
+TEST_CASE("walls.bottom_count, side_count: the paper's 749 and 92, spread evenly; strict checks", "[shortening]") {
+  const auto dir = scene_tmp_dir("sandbox_wall_counts");
+  const std::string radius = "side_radius = 80.0    #";
+  const auto f = config_copy(dir, demcal::testing::replaced(paper_config_text(), radius,
+                                                           "bottom_count = 749\nside_count = 92\n" + radius));
+  const SandboxConfig c = read_sandbox_config(f);
+  REQUIRE(c.walls.bottom_count == 749);
+  REQUIRE(c.walls.side_count == 92);
+  std::vector<scene::ParticleRecord> rock(1);
+  rock[0].position = {30000.0, 200.0};
+  rock[0].radius = 60.0;
+  const WorldSetup s = sandbox_world_setup(c, rock, SandboxWorldOptions{});
+  std::vector<Vec2> bottom, left, right;
+  for (const ParticleInit& p : s.particles) {
+    if (p.group == kBottomGroup) bottom.push_back(p.position);
+    if (p.group == kLeftGroup) left.push_back(p.position);
+    if (p.group == kRightGroup) right.push_back(p.position);
+  }
+  REQUIRE(bottom.size() == 749);
+  REQUIRE(left.size() == 92);
+  REQUIRE(right.size() == 92);
+  // From corner to corner: the bottom row spans 0 .. 60 km (spacing 80.107 m, gaps of 0.107 m),
+  // the side rows 120 m .. 15 km (spacing 162.64 m).
+  CHECK(bottom.front() == Vec2{0.0, 0.0});
+  CHECK(bottom.back().x == Approx(60000.0).epsilon(1e-12));
+  CHECK(bottom[1].x - bottom[0].x == Approx(60000.0 / 748.0).epsilon(1e-12));
+  CHECK(left.front() == Vec2{0.0, 120.0});
+  CHECK(left.back().y == Approx(15000.0).epsilon(1e-12));
+  CHECK(right.front() == Vec2{60000.0, 120.0});
+  CHECK(left[1].y - left[0].y == Approx(14880.0 / 91.0).epsilon(1e-12));
+  // Unset: the touching rows, unchanged.
+  const SandboxConfig paper = read_sandbox_config(kSource / "data/shortening/li2022.toml");
+  CHECK_FALSE(paper.walls.bottom_count);
+  int n_bottom = 0;
+  for (const ParticleInit& p : sandbox_world_setup(paper, rock, SandboxWorldOptions{}).particles)
+    n_bottom += p.group == kBottomGroup ? 1 : 0;
+  CHECK(n_bottom == 751);
+
+  // Too many (the discs would overlap), too few (a 60 m grain would pass), not a count.
+  struct Bad { const char* keys; const char* needle; };
+  for (const Bad& b : {Bad{"bottom_count = 752", "overlap"}, Bad{"side_count = 40", "through"},
+                       Bad{"bottom_count = 1", "[2, 1e8]"}}) {
+    INFO(b.keys);
+    const auto bad = config_copy(dir, demcal::testing::replaced(paper_config_text(), radius,
+                                                               std::string(b.keys) + "\n" + radius));
+    const scene::ConfigError e = config_error_of([&] { read_sandbox_config(bad); });
+    CHECK(std::string(e.what()).find(b.needle) != std::string::npos);
+    CHECK(std::string(e.what()).find(std::string(b.keys).substr(0, std::string(b.keys).find(' '))) !=
+          std::string::npos);
+  }
+}
+
 TEST_CASE("the paper's initial model: offset removed, layers as the paper's first snapshot, 46,900 bonds", "[shortening]") {
   const auto li = li2022_dir();
   const SandboxConfig c = read_sandbox_config(kSource / "data/shortening/li2022.toml");

@@ -28,4 +28,17 @@ inline std::vector<Vec2> particle_row_centres(const Vec2& p1, const Vec2& p2, do
   return centres;
 }
 
+/// A row of `count` (>= 2) discs spread evenly from p1 to p2 (both ends included): centres
+/// p1 + k (|p2 - p1| / (count - 1)) u, k = 0 .. count - 1. The spacing may exceed 2r (a row with
+/// gaps, e.g. the paper's own 749 bottom and 92 side particles over the sandbox's spans).
+inline std::vector<Vec2> particle_row_centres_count(const Vec2& p1, const Vec2& p2, int64_t count) {
+  const double length = norm(p2 - p1);
+  const Vec2 u = length > 0.0 ? (p2 - p1) * (1.0 / length) : Vec2{};
+  const double spacing = count > 1 ? length / static_cast<double>(count - 1) : 0.0;
+  std::vector<Vec2> centres;
+  centres.reserve(static_cast<std::size_t>(count));
+  for (int64_t k = 0; k < count; ++k) centres.push_back(p1 + u * (spacing * static_cast<double>(k)));
+  return centres;
+}
+
 }  // namespace demcal::scene

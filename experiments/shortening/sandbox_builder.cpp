@@ -19,9 +19,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A row of touching wall particles, by the scene's [[particle_row]] rule.
-void add_row(WorldSetup& s, Vec2 p1, Vec2 p2, double r, int group, int material) {
-  for (const Vec2& centre : scene::particle_row_centres(p1, p2, r)) {
+// A row of wall particles: touching, by the scene's [[particle_row]] rule, or `count` spread
+// evenly from p1 to p2 (walls.bottom_count, side_count).
+void add_row(WorldSetup& s, Vec2 p1, Vec2 p2, double r, int group, int material,
+             std::optional<int64_t> count) {
+  const std::vector<Vec2> centres = count ? scene::particle_row_centres_count(p1, p2, *count)
+                                          : scene::particle_row_centres(p1, p2, r);
+  for (const Vec2& centre : centres) {
     ParticleInit p;
     p.position = centre;
     p.radius = r;
@@ -145,10 +149,11 @@ WorldSetup sandbox_world_setup(const SandboxConfig& c, const std::vector<scene::
   }
   const bool particle_base = c.walls.base_wall() == WallKind::kParticles;
   const bool particle_sides = c.walls.kind == WallKind::kParticles;
-  if (particle_base) add_row(s, {0.0, 0.0}, {W + travel, 0.0}, rb, kBottomGroup, 1);
+  if (particle_base)
+    add_row(s, {0.0, 0.0}, {W + travel, 0.0}, rb, kBottomGroup, 1, c.walls.bottom_count);
   if (particle_sides) {
-    add_row(s, {0.0, rb + rs}, {0.0, H}, rs, kLeftGroup, backstop_m);
-    add_row(s, {W, rb + rs}, {W, H}, rs, kRightGroup, far_m);
+    add_row(s, {0.0, rb + rs}, {0.0, H}, rs, kLeftGroup, backstop_m, c.walls.side_count);
+    add_row(s, {W, rb + rs}, {W, H}, rs, kRightGroup, far_m, c.walls.side_count);
   }
   if (!particle_base) {
     // A line base extends under the pushed material (and a moving base's whole travel).

@@ -53,6 +53,36 @@ bool SandboxConfig::IsValid(std::string* error) const {
   if (!(walls.bottom_radius > 0.0) || !(walls.side_radius > 0.0))
     return fail("walls.bottom_radius and walls.side_radius must be > 0");
   if (!(walls.friction >= 0.0)) return fail("walls.friction must be >= 0");
+  // A counted row: its discs must not overlap, and its gaps must hold the smallest grain.
+  auto counted_row = [&](const char* key, int64_t n, double span, double r) -> std::string {
+    const double spacing = span / static_cast<double>(n - 1);
+    char b[200];
+    if (spacing < 2.0 * r * (1.0 - 1e-9)) {
+      std::snprintf(b, sizeof(b), "walls.%s: %lld particles of radius %g m overlap over %g m "
+                    "(spacing %g m < 2r)", key, static_cast<long long>(n), r, span, spacing);
+      return b;
+    }
+    if (spacing - 2.0 * r >= 2.0 * material.min_radius()) {
+      std::snprintf(b, sizeof(b), "walls.%s: gaps of %g m between the wall particles let the "
+                    "smallest grain (radius %g m) through", key, spacing - 2.0 * r,
+                    material.min_radius());
+      return b;
+    }
+    return "";
+  };
+  if (walls.bottom_count) {
+    if (shortening.driver == ShorteningDriver::kBase)
+      return fail("walls.bottom_count: not with shortening.moving = \"base\" (the moving base's "
+                  "row spans its travel)");
+    const std::string e = counted_row("bottom_count", *walls.bottom_count, box.width, walls.bottom_radius);
+    if (!e.empty()) return fail(e);
+  }
+  if (walls.side_count) {
+    const std::string e = counted_row("side_count", *walls.side_count,
+                                      box.height - walls.base_radius() - walls.side_radius,
+                                      walls.side_radius);
+    if (!e.empty()) return fail(e);
+  }
   if (!(walls.base() >= 0.0) || !(walls.backstop() >= 0.0) || !(walls.far_wall() >= 0.0))
     return fail("walls.base_friction, backstop_friction and far_wall_friction must be >= 0");
   if (box.width < 4.0 * material.max_radius() || box.height < 4.0 * material.max_radius())
@@ -145,6 +175,12 @@ SandboxConfig read_sandbox_config(const std::filesystem::path& file) {
       c.walls.bottom_radius = t->number_or("bottom_radius", c.walls.bottom_radius, "m");
     if (c.walls.kind == WallKind::kParticles)
       c.walls.side_radius = t->number_or("side_radius", c.walls.side_radius, "m");
+    auto count = [&](const char* key, std::optional<int64_t>* field) {
+      *field = t->maybe_integer(key);
+      if (*field && (**field < 2 || **field > 100000000)) t->fail(key, "must be in [2, 1e8] [-]");
+    };
+    if (c.walls.base_wall() == WallKind::kParticles) count("bottom_count", &c.walls.bottom_count);
+    if (c.walls.kind == WallKind::kParticles) count("side_count", &c.walls.side_count);
     c.walls.friction = t->number_or("friction", c.walls.friction, "-");
     for (auto [key, field] : {std::pair{"base_friction", &c.walls.base_friction},
                               std::pair{"backstop_friction", &c.walls.backstop_friction},

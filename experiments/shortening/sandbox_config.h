@@ -47,6 +47,10 @@ struct SandboxWalls {
   std::optional<WallKind> base_kind;
   double bottom_radius = 40.0;  ///< [m] radius of the bottom row's particles (the paper)
   double side_radius = 80.0;    ///< [m] radius of the side rows' particles (the paper)
+  /// Number of particles of the bottom row and of each side row, spread evenly over the row's
+  /// span (gaps allowed, smaller than the smallest grain's diameter); unset = touching rows
+  /// (751 and 94 on the paper's box). The paper's text says 749 and 92 (brief, section 8).
+  std::optional<int64_t> bottom_count, side_count;
   double friction = 0.3;        ///< [-] wall friction during shortening (0 while settling)
   /// Each wall's own friction during shortening [-], when it differs from `friction`: the base
   /// (bottom row or line), the backstop (the moving left wall) and the far (right) wall.
