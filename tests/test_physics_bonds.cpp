@@ -399,4 +399,45 @@ TEST_CASE("A checkpoint keeps every bond rule: Coulomb, bond-and-contact spring,
   CHECK(w.positions()[1] == restored.positions()[1]);
 }
 
+TEST_CASE("A bonded pair turning rigidly accumulates no bond shear: incremental shear is the total shear",
+          "[physics]") {
+  // The structure study's "incremental versus total bond shear" (reports/shortening/structure):
+  // the bond's shear is F_s <- F_s + K_s v_t dt with v_t = (v_j - v_i).t - (w_i a_i + w_j a_j) and
+  // lever arms a = r - U_n / 2, so a_i + a_j = d. A pair turning as one body (both spins W, the
+  // mover's velocity W x d every step) has v_t = W d - W (a_i + a_j) = 0: nothing accumulates,
+  // and for a constant K_s the sum of the increments is K_s times the total tangential
+  // displacement. With lever arms r_i + r_j instead, the pair (overlap 2 m) would accumulate
+  // K_s W U_n dt per step, 2e9 N after these 400 steps.
+  const double W = 2e-4;  // [rad/s]
+  const double overlap = 2.0;
+  WorldSetup s;
+  s.options.threads = 1;
+  s.materials = {hertz_material(kMu)};
+  const uint8_t fixed = kFixX | kFixY | kFixSpin;
+  // The mover turns from the first step on (a start at rest with spinning discs would shear the
+  // bond by K_s W d dt in that step).
+  s.groups = {testing::group("anchor", fixed, {}, W),
+              testing::group("mover", fixed, {0.0, W * (kL - overlap)}, W)};
+  s.particles = {particle({0.0, 0.0}, kRa, {}, 0), particle({kL - overlap, 0.0}, kRb, {}, 1)};
+  World w(std::move(s));
+  w.set_time_step(kDt);
+  BondRule rule;
+  rule.parameters = paper_bond();
+  REQUIRE(w.create_bonds(rule) == 1);
+  const int mover = w.find_group("mover");
+  const double ks = w.bonds()[0].shear_stiffness;
+  Vec2 d;
+  for (int k = 0; k < 400; ++k) {
+    d = w.positions()[1] - w.positions()[0];  // the geometry this step's forces see
+    w.groups()[mover].velocity = perp(d) * W;  // W x d
+    step_ok(w);
+  }
+  REQUIRE(w.bond_breaks().empty());
+  const Vec2 n = d * (1.0 / norm(d));
+  const double fs = -dot(force_on_mover(w), perp(n));
+  const double per_step_if_radii = ks * W * overlap * kDt;  // the non-objective lever arms
+  CHECK(std::abs(fs) < 1e-6 * 400.0 * per_step_if_radii);
+  CHECK(std::atan2(d.y, d.x) == Approx(399.0 * W * kDt).epsilon(1e-9));  // it did turn (0.23 deg)
+}
+
 }  // namespace demcal
