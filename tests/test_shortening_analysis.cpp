@@ -489,3 +489,20 @@ TEST_CASE("shortening analysis of the paper's 21 snapshots", "[analysis]") {
     CHECK(a.rows[km].wedge.slope_angle_deg < 24.0);
   }
 }
+
+TEST_CASE("the structure study's measures read known offsets and onset matches (structure_table.py)",
+          "[shortening][analysis]") {
+  // reports/shortening/structure/structure_table.py --self-test: a synthetic grain grid whose
+  // hanging wall moves 0, 1 and 2.5 km up a 30 deg thrust (with a lost particle too), and the
+  // matching of thrust onsets to the paper's 1, 4, 9, 16 km. Exit status 1 on any failure.
+  const std::filesystem::path python = "/usr/bin/python3";
+  const std::filesystem::path script = std::filesystem::path(DEMCAL_SOURCE_DIR) / "reports" / "shortening" /
+                                       "structure" / "structure_table.py";
+  REQUIRE(std::filesystem::exists(script));
+  if (!std::filesystem::exists(python) || std::system("/usr/bin/python3 -c 'import numpy' 2>/dev/null") != 0) {
+    WARN("structure_table.py not run: /usr/bin/python3 with numpy is not installed");
+    return;
+  }
+  const std::string command = python.string() + " " + script.string() + " --self-test > /dev/null";
+  CHECK(std::system(command.c_str()) == 0);
+}

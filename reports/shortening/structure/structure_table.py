@@ -29,6 +29,7 @@ OUT/structure_outline.csv (height and width per member and km, the paper's besid
 OUT/structure_variants.csv (mean and sample sd per variant), and prints a Markdown table.
 
   structure_table.py --paper ANALYSIS_DIR --paper-snapshots DIR --out OUT NAME=DIR [NAME=DIR ...]
+  structure_table.py --self-test      (the measures on synthetic cases with known answers)
 """
 import argparse
 import csv
@@ -128,6 +129,56 @@ def thrust_offset(a, b, c, dip_deg, direction, length):
     return float(np.median(disp[hw]) - np.median(disp[fw]))
 
 
+def match_onsets(onsets, paper=PAPER_ONSETS, tolerance=ONSET_TOLERANCE):
+    """How many paper onsets have a thrust within `tolerance` km, one thrust each, nearest first."""
+    pairs = sorted((abs(o - p), i, j) for i, o in enumerate(onsets) for j, p in enumerate(paper))
+    used_i, used_j, matched = set(), set(), 0
+    for d, i, j in pairs:
+        if i in used_i or j in used_j or d > tolerance:
+            continue
+        used_i.add(i)
+        used_j.add(j)
+        matched += 1
+    return matched
+
+
+def self_test():
+    """Checks the measures on synthetic cases with known answers; exit status 1 on a failure."""
+    failures = []
+    # A grid of grains in km, the four marker layers by height, a thrust through (10, 2.5) dipping
+    # 30 deg towards the wall; the second state moves its hanging wall 1 km up the dip.
+    xs, ys = np.meshgrid(np.arange(0.05, 20.0, 0.12), np.arange(0.05, 5.0, 0.12))
+    x, y = xs.ravel(), ys.ravel()
+    colour = np.full(x.shape, 4)
+    for c, bottom in zip(MARKER_COLOURS, (0.7, 1.7, 2.7, 3.7)):
+        colour[(y >= bottom) & (y < bottom + 0.3)] = c
+    r = np.where(np.arange(len(x)) % 2 == 0, 0.06, 0.08)
+    dip = math.radians(30.0)
+    u = np.array([math.cos(dip), math.sin(dip)])
+    above = (y - 2.5) > (x - 10.0) * math.tan(dip)
+    for slip in (1.0, 0.0, 2.5):
+        a = (x, y, r, colour)
+        b = (x + above * slip * u[0], y + above * slip * u[1], r, colour)
+        got = thrust_offset(a, b, (10.0, 2.5), 30.0, "left", 5.0)
+        if got is None or abs(got - slip) > 1e-9:
+            failures.append(f"offset of a {slip} km slip read as {got}")
+    # One line lost in the second state: the order alignment still pairs the rest.
+    keep = np.ones(len(x), bool)
+    keep[1234] = False
+    b = tuple(v[keep] for v in (x + above * u[0], y + above * u[1], r, colour))
+    got = thrust_offset((x, y, r, colour), b, (10.0, 2.5), 30.0, "left", 5.0)
+    if got is None or abs(got - 1.0) > 1e-9:
+        failures.append(f"offset with a lost particle read as {got}")
+    for onsets, want in (((1, 4, 9, 16), 4), ((1, 4, 9, 16, 12), 4), ((2, 2, 3, 13), 2), ((6, 12), 0),
+                         ((0.5, 3.5), 2)):
+        if match_onsets(list(onsets)) != want:
+            failures.append(f"onsets {onsets}: {match_onsets(list(onsets))} matched, expected {want}")
+    for f in failures:
+        print("structure_table.py self-test:", f)
+    print("structure_table.py self-test:", "FAILED" if failures else "ok")
+    return 1 if failures else 0
+
+
 def member_measures(name, member, analysis, snaps, paper_wedge):
     """The measures of one series: its analysis folder and its snapshot folder."""
     wedge, snap_of = wedge_by_km(analysis, snapshots=True)
@@ -163,15 +214,7 @@ def member_measures(name, member, analysis, snaps, paper_wedge):
         thrusts.append(thr)
     thrusts.sort(key=lambda t: (t["onset_km"], t["x_from_wall_km"]))
     onsets = [t["onset_km"] for t in thrusts]
-    # One thrust per paper onset, nearest first.
-    pairs = sorted((abs(o - p), i, j) for i, o in enumerate(onsets) for j, p in enumerate(PAPER_ONSETS))
-    used_i, used_j, matched = set(), set(), 0
-    for d, i, j in pairs:
-        if i in used_i or j in used_j or d > ONSET_TOLERANCE:
-            continue
-        used_i.add(i)
-        used_j.add(j)
-        matched += 1
+    matched = match_onsets(onsets)
     xs = [t["x_from_wall_km"] for t in thrusts]
     spacing = [b - a for a, b in zip(xs, xs[1:])]
     offsets = [t["offset_km"] for t in thrusts if t["offset_km"] is not None]
@@ -233,11 +276,16 @@ NUMERIC = ["km_outline_ok", "mean_abs_dh_km", "mean_abs_dw_km", "height_20km", "
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--paper", required=True, help="analysis folder of the paper's snapshots")
-    ap.add_argument("--paper-snapshots", required=True, help="the paper's snapshot folder")
-    ap.add_argument("--out", required=True)
-    ap.add_argument("runs", nargs="+", help="NAME=FOLDER (a run or an ensemble)")
+    ap.add_argument("--paper", help="analysis folder of the paper's snapshots")
+    ap.add_argument("--paper-snapshots", help="the paper's snapshot folder")
+    ap.add_argument("--out")
+    ap.add_argument("--self-test", action="store_true", help="check the measures on synthetic cases")
+    ap.add_argument("runs", nargs="*", help="NAME=FOLDER (a run or an ensemble)")
     a = ap.parse_args()
+    if a.self_test:
+        sys.exit(self_test())
+    if not (a.paper and a.paper_snapshots and a.out and a.runs):
+        ap.error("--paper, --paper-snapshots, --out and at least one NAME=FOLDER are required")
     try:
         paper_wedge = wedge_by_km(a.paper)
         os.makedirs(a.out, exist_ok=True)
