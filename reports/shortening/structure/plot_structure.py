@@ -11,8 +11,9 @@ large one (error bars: sample sd over its members), the paper's run as a star.
       their onsets [km] (discrete thrusts carry more of those 3 km);
   (c) the trade-off: outline km against the offset.
 
-and, from structure_outline.csv, the per-km height and width of each variant (mean +- sd band)
-against the paper's with the goal's tolerance band (structure_outline.png).
+and, from structure_outline.csv, the per-km height, width and number of active forward faults of
+each variant (mean +- sd band) against the paper's, with the goal's tolerance bands
+(structure_outline.png).
 
   plot_structure.py STRUCTURE_DIR [--out FILE] [--outline V1,V2,...]
       (default STRUCTURE_DIR/structure_tradeoff.png and STRUCTURE_DIR/structure_outline.png)
@@ -88,18 +89,22 @@ def outline(folder, variants):
     """Height and width per km: each variant's mean +- sd band against the paper's run."""
     try:
         t = read_table(os.path.join(folder, "structure_outline.csv"),
-                       ("shortening_km", "height_km", "width_km", "paper_height_km", "paper_width_km"),
+                       ("shortening_km", "height_km", "width_km", "paper_height_km", "paper_width_km",
+                        "active_forward"),
                        ("variant",))
     except InputError as e:
         sys.exit(f"plot_structure.py: {e}")
     cmap = plt.get_cmap("tab20")
     everything = list(dict.fromkeys(t["variant"]))
-    fig, axes = plt.subplots(1, 2, figsize=(15, 5.2))
-    for ax, key, pkey, label in ((axes[0], "height_km", "paper_height_km", "wedge height [km]"),
-                                 (axes[1], "width_km", "paper_width_km", "wedge width [km]")):
+    fig, axes = plt.subplots(1, 3, figsize=(20, 5.2))
+    for ax, key, label in ((axes[0], "height_km", "wedge height [km]"),
+                           (axes[1], "width_km", "wedge width [km]"),
+                           (axes[2], "active_forward", "active forward faults (incremental |e_d| > 0.2) [-]")):
         m = np.array([v == "paper" for v in t["variant"]])
         ax.plot(t["shortening_km"][m], t[key][m], "k*-", ms=7, lw=1.5, label="paper", zorder=5)
-        if key == "height_km":
+        if key == "active_forward":
+            pass
+        elif key == "height_km":
             ax.fill_between(t["shortening_km"][m], 0.95 * t[key][m], 1.05 * t[key][m], color="k", alpha=0.08,
                             label="goal: +- 5 %")
         else:
@@ -120,7 +125,7 @@ def outline(folder, variants):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, ncol=2)
-    fig.suptitle("Outline per km: each variant's mean +- sd over its members, the paper's run", fontsize=10)
+    fig.suptitle("Per km: each variant's mean +- sd over its members, the paper's run (stars)", fontsize=10)
     fig.tight_layout()
     out = os.path.join(folder, "structure_outline.png")
     fig.savefig(out, dpi=110)

@@ -25,7 +25,8 @@ an ensemble folder's perturbation_<k>/ or seed_<s>/ members) and for the paper's
 
 Units: km and deg, as the snapshots and analysis tables. Writes OUT/structure_members.csv (one
 row per member), OUT/structure_thrusts.csv (one row per principal forward thrust),
-OUT/structure_outline.csv (height and width per member and km, the paper's beside) and
+OUT/structure_outline.csv (height, width and active forward and back faults per member and km,
+the paper's beside; faults from analysis/fault_onsets.csv) and
 OUT/structure_variants.csv (mean and sample sd per variant), and prints a Markdown table.
 
   structure_table.py --paper ANALYSIS_DIR --paper-snapshots DIR --out OUT NAME=DIR [NAME=DIR ...]
@@ -240,9 +241,15 @@ def member_measures(name, member, analysis, snaps, paper_wedge):
         "mean_offset_km": float(np.mean(offsets)) if offsets else math.nan,
         "goal_met": int(len(ok) == len(km) and matched == 4 and len(thrusts) == 4),
     }
+    fo = read_table(os.path.join(analysis, "fault_onsets.csv"), ("shortening[km]", "active_forward[-]",
+                                                                   "active_back[-]"))
+    active = {round(k): (f, b) for k, f, b in zip(fo["shortening[km]"], fo["active_forward[-]"],
+                                                  fo["active_back[-]"])}
     row["_outline"] = [{"variant": name, "member": member, "shortening_km": k, "height_km": wedge[k][0],
                         "width_km": wedge[k][1], "paper_height_km": paper_wedge[k][0],
-                        "paper_width_km": paper_wedge[k][1]} for k in km]
+                        "paper_width_km": paper_wedge[k][1],
+                        "active_forward": int(active.get(k, (0, 0))[0]),
+                        "active_back": int(active.get(k, (0, 0))[1])} for k in km]
     return row, thrusts
 
 
@@ -305,7 +312,7 @@ def main():
     write_csv(os.path.join(a.out, "structure_members.csv"), rows, MEMBER_COLUMNS)
     write_csv(os.path.join(a.out, "structure_outline.csv"), [o for r in rows for o in r["_outline"]],
               ["variant", "member", "shortening_km", "height_km", "width_km", "paper_height_km",
-               "paper_width_km"])
+               "paper_width_km", "active_forward", "active_back"])
     write_csv(os.path.join(a.out, "structure_thrusts.csv"), thrusts,
               ["variant", "member", "label", "onset_km", "last_active_km", "dip_deg", "x_from_wall_km",
                "offset_km"])
