@@ -50,7 +50,7 @@ def main():
     fig, axes = plt.subplots(1, 3, figsize=(17, 5.6))
     panels = (("mean_abs_dh_km", "km_outline_ok", "mean |height - paper| [km]", "km with height within 5 % and width within 1 km [of 20]"),
               ("mean_offset_km", "structure_score", "mean offset across the principal forward thrusts, 3 km after onset [km]",
-               "structure score: onsets 1, 4, 9, 16 km matched within 1 km minus thrusts unmatched"),
+               "structure score (4 = the paper's four thrusts)"),
               ("mean_offset_km", "km_outline_ok", "mean offset across the principal forward thrusts, 3 km after onset [km]",
                "km with height within 5 % and width within 1 km [of 20]"))
     jitter = np.random.default_rng(1)

@@ -43,7 +43,6 @@ crush_calibrated+bonding_distance|$v/sandbox_base.toml|--material $v/li2022_crus
 crush_calibrated+local02|$v/sandbox_local02.toml|--material $v/li2022_crush_calibrated.toml
 crush_calibrated+wall_counts|$v/sandbox_wall_counts.toml|--material $v/li2022_crush_calibrated.toml
 bonding_distance+local02|$v/sandbox_local02.toml|--material $mat/li2022_bonding_distance.toml
-crush_calibrated+dt0025|$v/sandbox_dt0025.toml|--material $v/li2022_crush_calibrated.toml
 T
 }
 
