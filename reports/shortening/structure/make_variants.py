@@ -24,6 +24,10 @@ VARIANTS = {
                               "(a pair: viscous damping alone is unstable at 0.05 s)",
                               {"shortening": {"damping": '"viscous"', "damping_coefficient": "0.01",
                                               "dt": "0.025"}}),
+    "sandbox_local02_dt0025": ("damping local alpha = 0.2 and the time step 0.025 s in the shortening "
+                              "(a pair: alpha = 0.2 alone is unstable at 0.05 s)",
+                              {"shortening": {"damping": '"local"', "damping_coefficient": "0.2",
+                                              "dt": "0.025"}}),
     "sandbox_wall_counts": ("wall rows: the paper's counts, 749 bottom and 92 per side, spread "
                             "evenly over the spans (gaps 0.11 m and 2.6 m)",
                             {"walls": {"bottom_count": "749", "side_count": "92"}}),

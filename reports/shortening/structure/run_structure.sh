@@ -23,8 +23,9 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 
 v="$here/variants"
 mat="$root/reports/shortening/variants"
-# name | sandbox file | extra arguments (a --material for the material variants); the singles
-# first, then the pairs (A+B)
+# name | sandbox file | extra arguments (a --material for the material variants) | members (when
+# not MEMBERS: the two runs at dt 0.025 s cost twice as much); the singles first, then the pairs
+# (A+B)
 table() {
   cat <<T
 walls_old_formula|$v/sandbox_base.toml|
@@ -37,25 +38,26 @@ calibrated|$v/sandbox_base.toml|--material $root/reports/calibration/runs/missio
 coulomb_calibrated|$v/sandbox_base.toml|--material $root/reports/shortening/runs/variant_coulomb_calibrated/calibrated_material.toml
 bonding_distance|$v/sandbox_base.toml|--material $mat/li2022_bonding_distance.toml
 local02|$v/sandbox_local02.toml|
-dt0025|$v/sandbox_dt0025.toml|
-viscous_dt0025|$v/sandbox_viscous_dt0025.toml|
+dt0025|$v/sandbox_dt0025.toml||1
+viscous_dt0025|$v/sandbox_viscous_dt0025.toml||1
 crush_calibrated+bonding_distance|$v/sandbox_base.toml|--material $v/li2022_crush_calibrated_bonding_distance.toml
 crush_calibrated+local02|$v/sandbox_local02.toml|--material $v/li2022_crush_calibrated.toml
 crush_calibrated+wall_counts|$v/sandbox_wall_counts.toml|--material $v/li2022_crush_calibrated.toml
-bonding_distance+local02|$v/sandbox_local02.toml|--material $mat/li2022_bonding_distance.toml
+local02+dt0025|$v/sandbox_local02_dt0025.toml||1
 T
 }
 
 want=("$@")
-table | while IFS='|' read -r name config extra; do
+table | while IFS='|' read -r name config extra count; do
   if ((${#want[@]})); then
     keep=0
     for w in "${want[@]}"; do [[ "$w" == "$name" ]] && keep=1; done
     ((keep)) || continue
   fi
   dest="$out/$name"
+  n="${count:-$members}"
   if [[ -f "$dest/ensemble/ensemble_members.csv" ]] &&
-     (( $(wc -l < "$dest/ensemble/ensemble_members.csv") > members )); then
+     (( $(wc -l < "$dest/ensemble/ensemble_members.csv") > n )); then
     echo "$name: done"
     continue
   fi
@@ -76,7 +78,7 @@ table | while IFS='|' read -r name config extra; do
   echo "$name: $(date -u +%H:%M:%S) start"
   start=$(date +%s)
   # shellcheck disable=SC2086
-  "$bin" shortening "$config" --from "$init" --perturbations "$members" --jobs 1 --threads 2 \
+  "$bin" shortening "$config" --from "$init" --perturbations "$n" --jobs 1 --threads 2 \
       --no-figures --quiet --out "$dest" $extra > "$out/$name.log" 2>&1 ||
     { echo "$name: FAILED (see $out/$name.log)"; continue; }
   echo "$name: $(( $(date +%s) - start )) s"
