@@ -15,6 +15,14 @@ add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(DEMCAL_BUILD_TESTS "Build the Catch2 test suite" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer for every target (a separate build folder:
+# cmake -B build-asan -DDEMCAL_SANITIZE=ON; README "Development notes"). Off by default: it
+# costs 2-3x in speed. UBSan stops at the first finding, so a test run fails on any.
+option(DEMCAL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(DEMCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

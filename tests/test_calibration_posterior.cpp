@@ -81,7 +81,7 @@ TEST_CASE("posterior of a linear model: the Gaussian of Gauss-Newton, as the Jac
   CHECK(p.parameters[0].lower95 == Approx(truth[0] - 1.96 * sd1).margin(0.15 * sd1));
   CHECK(p.parameters[0].upper95 == Approx(truth[0] + 1.96 * sd1).margin(0.15 * sd1));
   // A log-scaled parameter: its quantiles are the unit quantiles mapped, so asymmetric.
-  const Parameter& t = space().parameters[1];
+  const Parameter t = space().parameters[1];  // a copy: space() returns a temporary
   CHECK(p.parameters[1].lower95 == Approx(unit_to_value(t, truth[1] - 1.96 * sd2)).epsilon(0.05));
   CHECK(p.parameters[1].upper95 == Approx(unit_to_value(t, truth[1] + 1.96 * sd2)).epsilon(0.05));
   // The Jacobian region of the same points and noise gives the same intervals.
