@@ -3,6 +3,7 @@
 #include "solver/world.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -43,6 +44,11 @@ double wall_seconds() {
 #else
   return 0.0;
 #endif
+}
+
+// Seconds on a monotonic clock for World::pass_seconds() (a vDSO call, about 20 ns).
+double pass_clock() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 int default_threads() {
@@ -1038,11 +1044,20 @@ double World::critical_time_step() {
 bool World::step() {
   if (!status_.ok()) return false;
   if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
+  const double t0 = pass_clock();
   if (need_rebuild_) rebuild();
   if (!balance_pairs_.covers(num_particles())) partition_rows();
+  const double t1 = pass_clock();
   dispatch_pair_forces();
+  const double t2 = pass_clock();
   dispatch_integrate();
+  const double t3 = pass_clock();
   finish_step();
+  const double t4 = pass_clock();
+  pass_seconds_.rebuild += t1 - t0;
+  pass_seconds_.pairs += t2 - t1;
+  pass_seconds_.integrate += t3 - t2;
+  pass_seconds_.other += t4 - t3;
   return status_.ok();
 }
 

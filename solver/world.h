@@ -196,6 +196,16 @@ class World {
   double time() const { return static_cast<double>(step_) * dt_; }
   int threads() const { return threads_; }
   int64_t rebuild_count() const { return rebuilds_; }
+  /// Pairs in the neighbour list (half list, i < j) and line-wall candidates, as last built.
+  int64_t listed_pairs() const { return static_cast<int64_t>(pair_j_.size()); }
+  int64_t listed_wall_pairs() const { return static_cast<int64_t>(wc_wall_.size()); }
+  /// Wall-clock seconds spent in each part of step() since the world was built (timing only,
+  /// never part of a result): neighbour rebuilds, pair forces (pass 1), gathering and
+  /// integration (pass 2), and the rest (walls, bond breaks, bookkeeping).
+  struct PassSeconds {
+    double rebuild = 0.0, pairs = 0.0, integrate = 0.0, other = 0.0;
+  };
+  const PassSeconds& pass_seconds() const { return pass_seconds_; }
 
   // --- state ---------------------------------------------------------------------------
   // Particles are identified by their id = position in WorldSetup::particles. Internally the
@@ -312,6 +322,7 @@ class World {
   double dt_ = 0.0;
   int64_t step_ = 0;
   int64_t rebuilds_ = 0;
+  PassSeconds pass_seconds_;
   WorldStatus status_;
   ContactLaw law_ = ContactLaw::kHertzMindlin;
   contact::ContactModelChoice choice_;  // law, dashpot, rolling, rotation (bonds per step)

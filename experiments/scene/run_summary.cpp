@@ -99,6 +99,12 @@ nlohmann::ordered_json RunSummary::ToJson() const {
   j["bonds_broken_shear"] = bonds_broken_shear;
   if (bonds_broken_compression > 0) j["bonds_broken_compression"] = bonds_broken_compression;
   j["neighbour_rebuilds"] = neighbour_rebuilds;
+  j["listed_pairs"] = listed_pairs;
+  j["listed_wall_pairs"] = listed_wall_pairs;
+  j["step_time_by_pass_s"] = {{"rebuild", rebuild_time_s},
+                              {"pair_forces", pair_forces_time_s},
+                              {"integrate", integrate_time_s},
+                              {"other", other_step_time_s}};
   j["groups"] = groups;
   return j;
 }

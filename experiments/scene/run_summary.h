@@ -62,6 +62,11 @@ struct RunSummary {
   int64_t bonds_broken_shear = 0;
   int64_t bonds_broken_compression = 0;  ///< crushed (a compressive strength); in JSON when > 0
   int64_t neighbour_rebuilds = 0;   ///< by this run (a resumed run counts from its start)
+  int64_t listed_pairs = 0;         ///< neighbour-list pairs at the end (World::listed_pairs())
+  int64_t listed_wall_pairs = 0;    ///< line-wall candidates at the end
+  /// Seconds of the step loop by part of World::step() (World::pass_seconds(); this run).
+  double rebuild_time_s = 0.0, pair_forces_time_s = 0.0, integrate_time_s = 0.0,
+         other_step_time_s = 0.0;
   std::vector<std::string> groups;  ///< group names in index order (the VTK group values)
 
   bool ok() const { return termination == RunTermination::kCompleted; }

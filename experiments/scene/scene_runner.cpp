@@ -151,6 +151,7 @@ RunSummary SceneRunner::Run() {
   }
   summary.start_step = world.step_count();
   const int64_t rebuilds_at_start = world.rebuild_count();
+  const World::PassSeconds passes_at_start = world.pass_seconds();
   summary.setup_time_s = seconds_since(t_start);
 
   // --- stepping -------------------------------------------------------------------------------
@@ -230,6 +231,15 @@ RunSummary SceneRunner::Run() {
   summary.bonds_broken_shear = breaks.shear();
   summary.bonds_broken_compression = breaks.compression();
   summary.neighbour_rebuilds = world.rebuild_count() - rebuilds_at_start;
+  summary.listed_pairs = world.listed_pairs();
+  summary.listed_wall_pairs = world.listed_wall_pairs();
+  {
+    const World::PassSeconds& ps = world.pass_seconds();
+    summary.rebuild_time_s = ps.rebuild - passes_at_start.rebuild;
+    summary.pair_forces_time_s = ps.pairs - passes_at_start.pairs;
+    summary.integrate_time_s = ps.integrate - passes_at_start.integrate;
+    summary.other_step_time_s = ps.other - passes_at_start.other;
+  }
   for (const Group& g : world.groups()) summary.groups.push_back(g.name);
   if (summary.ok())
     summary.message = "reached the stop condition " + summary.stop_reason + " at step " +
