@@ -18,8 +18,10 @@
 #include "shortening_command.h"
 #include "mohr_coulomb_command.h"
 #include "run_command.h"
+#include "wait_policy.h"
 
 int main(int argc, char** argv) {
+  demcal::cli::prefer_passive_wait(argv);  // may re-execute the program (wait_policy.h)
   // Under an MPI launcher (calibration/mpi_runner.h); a plain run never touches MPI.
   std::unique_ptr<demcal::calibration::MpiSession> mpi;
   try {
