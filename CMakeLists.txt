@@ -46,6 +46,16 @@ find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 set(DEMCAL_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Location of the shared reference data")
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/demcal_version.h @ONLY)
 
+# Only the DEM core and its physics tests (tests/solver_only): the reduced build that CI runs
+# under the sanitizers.
+option(DEMCAL_SOLVER_ONLY "Build only solver/ and its physics tests" OFF)
+if(DEMCAL_SOLVER_ONLY)
+  add_subdirectory(solver)
+  enable_testing()
+  add_subdirectory(tests/solver_only)
+  return()
+endif()
+
 add_subdirectory(solver)
 add_subdirectory(experiments)
 add_subdirectory(calibration)
