@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the paper's scenes with two binaries and compares every output byte for byte
+# Runs the paper's scenes (and the compress and bonded benchmark scenes at 1 and 2 threads)
+# with two binaries and compares every output byte for byte
 # (summary.json and timing files are skipped, they hold wall-clock times; in the others the
 # output paths and the wall_time/seconds fields are blanked before the comparison).
 set -u
@@ -21,6 +22,9 @@ run ucs ucs data/materials/li2022.toml --seeds 1 --no-figures
 run brazilian brazilian data/materials/li2022.toml --seeds 1 --loading-rate 2e-5 --no-figures
 run settle run data/scenes/li2022_settle.toml
 run beam run data/scenes/bonded_beam.toml
+run compress_1thread run data/bench/compress.toml --threads 1
+run compress_2threads run data/bench/compress.toml --threads 2
+run bonded_2threads run data/bench/bonded.toml --threads 2
 run shortening shortening data/shortening/li2022.toml --from ../shared/data/li2022/init5km_xyr.dat --total-shortening 1000
 # Output paths and wall-clock fields blanked (JSON "seconds"/"output_dir"/"run_dir" values,
 # the wall_time_s column of tests.csv), everything else byte for byte.

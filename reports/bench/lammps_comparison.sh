@@ -8,8 +8,9 @@
 # threads) one after the other, REPEATS times, and prints particle-steps per second (psps) of
 # the time-stepping loop of each (LAMMPS: its "Loop time"; demcal: summary.json's
 # particle_steps_per_second, stepping only) with medians and the ratio demcal / LAMMPS.
-# The bonded variant (data/bench/bonded.toml, every contact of the dense pile bonded) is
-# compared with demcal's own unbonded compress speed. Results also go to
+# The model variants (data/bench/bonded.toml, every contact of the dense pile bonded; the same
+# with parallel bonds; the compress pile with rolling resistance) are compared with demcal's
+# own unbonded compress speed, at 1 and 2 threads. Results also go to
 # reports/bench/runs/<date>/bench.csv. Needs: build/apps/demcal, and
 #   apt-get install -y lammps openmpi-bin
 set -euo pipefail
@@ -27,6 +28,12 @@ csv=$out/bench.csv
 echo "code,variant,threads,repeat,particle_steps_per_second" > "$csv"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # Feature variants of the compress scene (written next to it so relative paths still work).
+# The model variants: rolling resistance on the dense pile (rolling_friction 0.1), and the
+# bonded pile with parallel bonds instead of contact bonds (constants as model_cost.sh).
+b=$root/data/bench
+sed 's/^friction = .*/&\nrolling_friction = 0.1/' "$b/compress.toml" > "$b/compress_rolling.toml"
+sed -e 's/^\[bonds\]/[bonds]\nmodel = "parallel"\nradius_multiplier = 1.0\nnormal_stiffness = 5.0e5\nshear_stiffness = 5.0e5\ncohesion = 1.0e5\nfriction_angle_deg = 0.0\nthickness = 1.0e-3/' \
+    -e '/^youngs_modulus/d' -e '/^shear_modulus = 5/d' -e '/^shear_strength/d' "$b/bonded.toml" > "$b/bonded_parallel.toml"
 for f in norotation nodashpot bare; do
   v=$root/data/bench/compress_$f.toml
   case $f in
@@ -35,7 +42,7 @@ for f in norotation nodashpot bare; do
     bare) sed -e 's/^skin = .*/&\nrotation = false/' -e 's/^restitution = .*/restitution = 1.0/' "$root/data/bench/compress.toml" ;;
   esac > "$v"
 done
-trap 'rm -rf "$tmp" "$root"/data/bench/compress_{norotation,nodashpot,bare}.toml' EXIT
+trap 'rm -rf "$tmp" "$root"/data/bench/compress_{norotation,nodashpot,bare,rolling}.toml "$root"/data/bench/bonded_parallel.toml' EXIT
 
 run_demcal() {  # variant threads -> psps
   "$demcal" run "$root/data/bench/$1.toml" --threads "$2" --quiet --out "$tmp/$1_$2" >/dev/null
@@ -52,7 +59,11 @@ for rep in $(seq 1 "$repeats"); do
       echo "demcal,$variant,$th,$rep,$(run_demcal $variant $th)" >> "$csv"
     done
   done
-  for th in 1 2; do echo "demcal,bonded,$th,$rep,$(run_demcal bonded $th)" >> "$csv"; done
+  for th in 1 2; do
+    for v in bonded bonded_parallel compress_rolling; do
+      echo "demcal,$v,$th,$rep,$(run_demcal $v $th)" >> "$csv"
+    done
+  done
   # Model only what a scene needs: the same dense workload without rotation, without the
   # contact dashpot, and without both, at 1 thread.
   for f in norotation nodashpot bare; do echo "demcal,compress_$f,1,$rep,$(run_demcal compress_$f 1)" >> "$csv"; done

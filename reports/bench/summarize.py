@@ -38,12 +38,18 @@ for variant in ("settle", "compress"):
         m, lo, hi = paired("demcal", variant, "lammps", variant, th)
         print(f"| {variant} | {th} | {l:.3g} | {d:.3g} | {d / l:.2f} | {m:.2f} ({lo:.2f}-{hi:.2f}) |")
 print()
-print("| bonded (every contact of the dense pile bonded) | threads | demcal compress | demcal bonded | bonded / unbonded, paired (range) |")
+print("| model variant | threads | demcal compress (unbonded) | demcal variant | cost / unbonded = psps unbonded / psps variant, paired (range) |")
 print("|---|---|---|---|---|")
-for th in (1, 2):
-    u, b = med("demcal", "compress", th), med("demcal", "bonded", th)
-    m, lo, hi = paired("demcal", "bonded", "demcal", "compress", th)
-    print(f"| | {th} | {u:.3g} | {b:.3g} | {m:.2f} ({lo:.2f}-{hi:.2f}) |")
+names = {"bonded": "contact bonds (every contact of the dense pile bonded)",
+         "bonded_parallel": "parallel bonds (the same pile)",
+         "compress_rolling": "rolling resistance (compress, rolling_friction 0.1)"}
+for v, label in names.items():
+    for th in (1, 2):
+        if not values("demcal", v, th):
+            continue
+        u, b = med("demcal", "compress", th), med("demcal", v, th)
+        m, lo, hi = paired("demcal", "compress", "demcal", v, th)
+        print(f"| {label} | {th} | {u:.3g} | {b:.3g} | {m:.2f} ({lo:.2f}-{hi:.2f}) |")
 print()
 print("| compress without (1 thread) | demcal psps | / full model, paired (range) |")
 print("|---|---|---|")
