@@ -254,26 +254,6 @@ void World::gather_and_integrate() {
   const int32_t* trow = trow_start_.data();
   const int32_t* tp = tpair_.data();
   const PairForce* pforce = pair_force_.data();
-  // Raw pointers, so that the compiler need not reload each array's address after every
-  // store (it cannot tell that a store through a double* leaves the vectors' members alone).
-  const uint8_t* __restrict__ active = active_.data();
-  const Vec2* __restrict__ force_own = force_own_.data();
-  const double* __restrict__ torque_own = torque_own_.data();
-  Vec2* __restrict__ contact_force = contact_force_.data();
-  const double* __restrict__ mass = mass_.data();
-  const Vec2* __restrict__ external = external_force_.data();
-  const uint8_t* __restrict__ fixed = fix_.data();
-  const Group* groups = groups_.data();
-  const int* __restrict__ group = group_.data();
-  const double* __restrict__ alpha = alpha_.data();
-  const double* __restrict__ beta = beta_.data();
-  const double* __restrict__ inv_mass = inv_mass_.data();
-  const double* __restrict__ inv_inertia = inv_inertia_.data();
-  Vec2* __restrict__ vel = vel_.data();
-  double* __restrict__ omega = omega_.data();
-  Vec2* __restrict__ pos = pos_.data();
-  const double* __restrict__ radius = radius_.data();
-  const Vec2* __restrict__ pos_at_build = pos_at_build_.data();
   int bad = std::numeric_limits<int>::max();
   int lost = std::numeric_limits<int>::max();
   // Bounding box of the displacements since the last rebuild (exact min/max reductions).
@@ -291,72 +271,72 @@ void World::gather_and_integrate() {
   const double t0 = nparts > 1 ? wall_seconds() : 0.0;
   for (int blk = thread_id(); blk < nparts; blk += nt)
   for (int i = part[blk]; i < part[blk + 1]; ++i) {
-    if (!active[i]) continue;
-    Vec2 f = force_own[i];
-    double tq = kRotation ? torque_own[i] : 0.0;
+    if (!active_[i]) continue;
+    Vec2 f = force_own_[i];
+    double tq = kRotation ? torque_own_[i] : 0.0;
     for (int q = trow[i]; q < trow[i + 1]; ++q) {
       const PairForce& pf = pforce[tp[q]];
       f.x -= pf.fx;
       f.y -= pf.fy;
       if constexpr (kRotation) tq += pf.torque_j;
     }
-    contact_force[i] = f;
-    const double m = mass[i];
+    contact_force_[i] = f;
+    const double m = mass_[i];
     if constexpr (kBody != BodyForce::kNone) f += m * g;
-    if constexpr (kBody == BodyForce::kGravityAndExternal) f += external[i];
-    const uint8_t fix = fixed[i];
-    Vec2 v = vel[i];
+    if constexpr (kBody == BodyForce::kGravityAndExternal) f += external_force_[i];
+    const uint8_t fix = fix_[i];
+    Vec2 v = vel_[i];
     if (fix) {
-      const Group& grp = groups[group[i]];
+      const Group& grp = groups_[group_[i]];
       if (fix & kFixX) v.x = grp.velocity.x;
       else {
         double fx = f.x;
-        if constexpr (kLocal) fx -= alpha[i] * std::abs(fx) * sign_of(v.x);
-        v.x += fx * inv_mass[i] * dt;
-        if constexpr (kViscous) v.x *= 1.0 - beta[i];
+        if constexpr (kLocal) fx -= alpha_[i] * std::abs(fx) * sign_of(v.x);
+        v.x += fx * inv_mass_[i] * dt;
+        if constexpr (kViscous) v.x *= 1.0 - beta_[i];
       }
       if (fix & kFixY) v.y = grp.velocity.y;
       else {
         double fy = f.y;
-        if constexpr (kLocal) fy -= alpha[i] * std::abs(fy) * sign_of(v.y);
-        v.y += fy * inv_mass[i] * dt;
-        if constexpr (kViscous) v.y *= 1.0 - beta[i];
+        if constexpr (kLocal) fy -= alpha_[i] * std::abs(fy) * sign_of(v.y);
+        v.y += fy * inv_mass_[i] * dt;
+        if constexpr (kViscous) v.y *= 1.0 - beta_[i];
       }
       if constexpr (kRotation) {
-        if (fix & kFixSpin) omega[i] = grp.spin;
+        if (fix & kFixSpin) omega_[i] = grp.spin;
         else {
           double t = tq;
-          if constexpr (kLocal) t -= alpha[i] * std::abs(t) * sign_of(omega[i]);
-          double w = omega[i] + t * inv_inertia[i] * dt;
-          if constexpr (kViscous) w *= 1.0 - beta[i];
-          omega[i] = w;
+          if constexpr (kLocal) t -= alpha_[i] * std::abs(t) * sign_of(omega_[i]);
+          double w = omega_[i] + t * inv_inertia_[i] * dt;
+          if constexpr (kViscous) w *= 1.0 - beta_[i];
+          omega_[i] = w;
         }
       }
     } else {
       if constexpr (kLocal) {
-        const double a = alpha[i];
+        const double a = alpha_[i];
         f.x -= a * std::abs(f.x) * sign_of(v.x);
         f.y -= a * std::abs(f.y) * sign_of(v.y);
       }
-      v += f * (inv_mass[i] * dt);
-      if constexpr (kViscous) v = v * (1.0 - beta[i]);
+      v += f * (inv_mass_[i] * dt);
+      if constexpr (kViscous) v = v * (1.0 - beta_[i]);
       if constexpr (kRotation) {
         double t = tq;
-        if constexpr (kLocal) t -= alpha[i] * std::abs(t) * sign_of(omega[i]);
-        double w = omega[i] + t * inv_inertia[i] * dt;
-        if constexpr (kViscous) w *= 1.0 - beta[i];
-        omega[i] = w;
+        if constexpr (kLocal) t -= alpha_[i] * std::abs(t) * sign_of(omega_[i]);
+        double w = omega_[i] + t * inv_inertia_[i] * dt;
+        if constexpr (kViscous) w *= 1.0 - beta_[i];
+        omega_[i] = w;
       }
     }
-    vel[i] = v;
+    vel_[i] = v;
     const Vec2 step = v * dt;
-    const Vec2 x = pos[i] + step;
-    pos[i] = x;
-    const double r = radius[i];
+    const Vec2 x = pos_[i] + step;
+    pos_[i] = x;
+    const double r = radius_[i];
     // NaN fails every comparison, so !(a <= b) also catches non-finite values.
-    if (!(dot(step, step) <= frac2 * r * r) || !std::isfinite(omega[i])) bad = std::min(bad, i);
+    if (!(dot(step, step) <= frac2 * r * r) || !std::isfinite(omega_[i])) bad = std::min(bad, i);
     else if (!dom.contains(x)) lost = std::min(lost, i);
-    const Vec2 moved = x - pos_at_build[i];
+    const Vec2 moved = x - pos_at_build_[i];
     dlo_x = std::min(dlo_x, moved.x);
     dlo_y = std::min(dlo_y, moved.y);
     dhi_x = std::max(dhi_x, moved.x);

@@ -37,17 +37,9 @@ int team_size() {
 #endif
 }
 
-// Seconds on a monotonic clock (for the load balance only; never for results).
+// Seconds on a monotonic clock (a vDSO call, about 20 ns), for the load balance and
+// World::pass_seconds() only; never for results.
 double wall_seconds() {
-#ifdef _OPENMP
-  return omp_get_wtime();
-#else
-  return 0.0;
-#endif
-}
-
-// Seconds on a monotonic clock for World::pass_seconds() (a vDSO call, about 20 ns).
-double pass_clock() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
@@ -1044,16 +1036,16 @@ double World::critical_time_step() {
 bool World::step() {
   if (!status_.ok()) return false;
   if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
-  const double t0 = pass_clock();
+  const double t0 = wall_seconds();
   if (need_rebuild_) rebuild();
   if (!balance_pairs_.covers(num_particles())) partition_rows();
-  const double t1 = pass_clock();
+  const double t1 = wall_seconds();
   dispatch_pair_forces();
-  const double t2 = pass_clock();
+  const double t2 = wall_seconds();
   dispatch_integrate();
-  const double t3 = pass_clock();
+  const double t3 = wall_seconds();
   finish_step();
-  const double t4 = pass_clock();
+  const double t4 = wall_seconds();
   pass_seconds_.rebuild += t1 - t0;
   pass_seconds_.pairs += t2 - t1;
   pass_seconds_.integrate += t3 - t2;
