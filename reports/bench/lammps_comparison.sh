@@ -27,20 +27,12 @@ mkdir -p "$out"
 csv=$out/bench.csv
 echo "code,variant,threads,repeat,particle_steps_per_second" > "$csv"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-# Feature variants of the compress scene (written next to it so relative paths still work).
-# The model variants: rolling resistance on the dense pile (rolling_friction 0.1), and the
-# bonded pile with parallel bonds instead of contact bonds (constants as model_cost.sh).
-b=$root/data/bench
-sed 's/^friction = .*/&\nrolling_friction = 0.1/' "$b/compress.toml" > "$b/compress_rolling.toml"
-sed -e 's/^\[bonds\]/[bonds]\nmodel = "parallel"\nradius_multiplier = 1.0\nnormal_stiffness = 5.0e5\nshear_stiffness = 5.0e5\ncohesion = 1.0e5\nfriction_angle_deg = 0.0\nthickness = 1.0e-3/' \
-    -e '/^youngs_modulus/d' -e '/^shear_modulus = 5/d' -e '/^shear_strength/d' "$b/bonded.toml" > "$b/bonded_parallel.toml"
-for f in norotation nodashpot bare; do
-  v=$root/data/bench/compress_$f.toml
-  case $f in
-    norotation) sed 's/^skin = .*/&\nrotation = false/' "$root/data/bench/compress.toml" ;;
-    nodashpot) sed 's/^restitution = .*/restitution = 1.0/' "$root/data/bench/compress.toml" ;;
-    bare) sed -e 's/^skin = .*/&\nrotation = false/' -e 's/^restitution = .*/restitution = 1.0/' "$root/data/bench/compress.toml" ;;
-  esac > "$v"
+# Feature variants of the compress scene (without rotation, dashpot, both) and the model
+# variants (rolling resistance; the bonded pile with parallel bonds), written next to the
+# originals so that relative paths still work (scene_variants.sh says what each changes).
+. "$root/reports/bench/scene_variants.sh"
+for v in compress_norotation compress_nodashpot compress_bare compress_rolling bonded_parallel; do
+  write_bench_variant "$v" "$root/data/bench/$v.toml"
 done
 trap 'rm -rf "$tmp" "$root"/data/bench/compress_{norotation,nodashpot,bare,rolling}.toml "$root"/data/bench/bonded_parallel.toml' EXIT
 

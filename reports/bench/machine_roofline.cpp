@@ -176,7 +176,6 @@ int main(int argc, char** argv) {
   std::printf("measure,threads,value,unit\n");
   const char* names[] = {"stream_copy", "stream_scale", "stream_add", "stream_triad"};
   for (int threads : {1, max_threads}) {
-    if (threads == max_threads && max_threads == 1 && threads != 1) continue;
     {
       Stream big(static_cast<std::size_t>(mib * 1024 * 1024 / 8));
       for (int k = 0; k < 4; ++k)

@@ -30,23 +30,11 @@ variants=(settle compress bonded compress_rolling compress_fixed_spin compress_d
           compress_linear bonded_parallel)
 cleanup() { rm -rf "$tmp"; for v in "${variants[@]}"; do rm -f "$root/data/bench/mc_$v.toml"; done; }
 trap cleanup EXIT
-# Variants written next to the originals so that their relative particle paths still work.
+# Variants written next to the originals so that their relative particle paths still work
+# (scene_variants.sh says what each one changes).
+. "$root/reports/bench/scene_variants.sh"
 b=$root/data/bench
-s_steps="s/^steps = .*/steps = $steps/"
-sed "$s_steps" "$b/settle.toml" > "$b/mc_settle.toml"
-sed "$s_steps" "$b/compress.toml" > "$b/mc_compress.toml"
-sed "$s_steps" "$b/bonded.toml" > "$b/mc_bonded.toml"
-sed -e "$s_steps" -e 's/^friction = .*/&\nrolling_friction = 0.1/' "$b/compress.toml" > "$b/mc_compress_rolling.toml"
-sed -e "$s_steps" -e 's/^friction = .*/&\nrotation = false/' "$b/compress.toml" > "$b/mc_compress_fixed_spin.toml"
-# c_n of the same order as the restitution form's c sqrt(S_n m*) on this pile.
-sed -e "$s_steps" -e 's/^restitution = .*/dashpot_coefficient = 0.5/' "$b/compress.toml" > "$b/mc_compress_dashpot_c.toml"
-sed -e "$s_steps" -e 's/^contact = .*/contact = "linear"\nnormal_stiffness = 2.0e3\nshear_stiffness = 2.0e3/' \
-    -e '/^shear_modulus/d' -e '/^poisson_ratio/d' "$b/compress.toml" > "$b/mc_compress_linear.toml"
-# (k = 2e3 N/m keeps dt = 1e-5 s below the critical step of these grains.)
-# Parallel bonds about as stiff and strong as the contact bonds: a cement 1 mm thick (the grain
-# size), kn_bar A = 5e5 Pa/m x 2 R t = 1 N/m for R = 1 mm against E_b pi r^2 / L = 0.8 N/m.
-sed -e "$s_steps" -e 's/^\[bonds\]/[bonds]\nmodel = "parallel"\nradius_multiplier = 1.0\nnormal_stiffness = 5.0e5\nshear_stiffness = 5.0e5\ncohesion = 1.0e5\nfriction_angle_deg = 0.0\nthickness = 1.0e-3/' \
-    -e '/^youngs_modulus/d' -e '/^shear_modulus = 5/d' -e '/^shear_strength/d' "$b/bonded.toml" > "$b/mc_bonded_parallel.toml"
+for v in "${variants[@]}"; do write_bench_variant "$v" "$b/mc_$v.toml" "$steps"; done
 
 run() {  # binary variant threads -> psps
   "$1" run "$b/mc_$2.toml" --threads "$3" --quiet --out "$tmp/$2" >/dev/null

@@ -20,7 +20,7 @@ mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 csv=$out/scaling.csv
-echo "tiles,particles,repeat,threads,particle_steps_per_second,rebuild_s,pair_forces_s,integrate_s,max_rss_kib" > "$csv"
+echo "tiles,particles,steps,repeat,threads,particle_steps_per_second,rebuild_s,pair_forces_s,integrate_s,max_rss_kib" > "$csv"
 for tiles in 1 4 16 64; do
   scene=$(/usr/bin/python3 "$root/reports/bench/make_tiled.py" $tiles "$tmp" --steps "$steps")
   for rep in $(seq 1 "$repeats"); do
@@ -29,7 +29,7 @@ for tiles in 1 4 16 64; do
 import json, sys
 s = json.load(open(sys.argv[1])); t = s["step_time_by_pass_s"]
 rss = open(sys.argv[2]).read().split()[-1]
-print(f"{sys.argv[3]},{s['particles']},{sys.argv[4]},{sys.argv[5]},{s['particle_steps_per_second']},"
+print(f"{sys.argv[3]},{s['particles']},{s['steps_run']},{sys.argv[4]},{sys.argv[5]},{s['particle_steps_per_second']},"
       f"{t['rebuild']},{t['pair_forces']},{t['integrate']},{rss}")
 PY
   done
@@ -48,9 +48,8 @@ for n in sorted(by):
     rs = by[n]
     psps = statistics.median(float(r["particle_steps_per_second"]) for r in rs)
     base = base or psps
-    med = lambda key: statistics.median(float(r[key]) for r in rs)
-    tot = med("pair_forces_s") + med("integrate_s") + med("rebuild_s")
-    nsps = lambda key: med(key) / tot * 1e9 / psps
+    steps = int(rs[0]["steps"])
+    nsps = lambda key: statistics.median(float(r[key]) for r in rs) / (n * steps) * 1e9
     rss = statistics.median(float(r["max_rss_kib"]) for r in rs) * 1024 / n
     print(f"{n:10d} {psps:10.3g} {psps / base:7.2f} {nsps('pair_forces_s'):11.1f} {nsps('integrate_s'):9.1f} "
           f"{nsps('rebuild_s'):8.1f} {rss:10.0f}")

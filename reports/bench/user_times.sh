@@ -50,8 +50,9 @@ for rep in $(seq 1 "$repeats"); do
     for bn in "${binaries[@]}"; do
       b=$new; [ "$bn" = base ] && b=$base
       t0=$(date +%s.%N); job "$b" "$j"; t1=$(date +%s.%N)
-      echo "$bn,$j,$rep,$(echo "$t1 - $t0" | bc)" >> "$csv"
-      echo "$bn $j: $(echo "$t1 - $t0" | bc) s" >&2
+      secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+      echo "$bn,$j,$rep,$secs" >> "$csv"
+      echo "$bn $j: $secs s" >&2
     done
   done
 done
