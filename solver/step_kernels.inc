@@ -23,6 +23,17 @@ inline double sign_of(double v) { return static_cast<double>((v > 0.0) - (v < 0.
 // then Coulomb friction and rolling resistance for the pair as a contact. The operations of
 // the paper's models are in the order of the first version, so their results are bitwise
 // unchanged.
+//
+// With AVX2 (pair_simd.h), a thread takes the pairs of its rows in chunks of kChunk and
+// computes them four at a time, in pair order: each lane does the operations of the scalar
+// code for one pair, in the same order and without fusion, and writes the pair's state and
+// force. A contact bond is computed in its lane too; a lane with a parallel bond, or whose
+// bond breaks, goes to the scalar code of that pair. Then each row sums its pairs' terms in
+// pair order, as the scalar kernel does, in a branch-free scan (a data-dependent loop per row
+// cost more than the arithmetic); a pair that is apart adds zeros, which leaves a sum bitwise
+// unchanged (a sum that starts at +0.0 never becomes -0.0).
+// So both paths give the same bits (tests/test_physics_determinism.cpp compares them;
+// WorldOptions::vector_pairs = false selects the scalar kernel).
 template <class Model>
 void World::compute_pair_forces() {
   using Normal = typename Model::Normal;
@@ -31,12 +42,14 @@ void World::compute_pair_forces() {
   constexpr bool kRolling = Model::kRolling;
   constexpr bool kContactBonds = Model::kBonds == contact::BondKind::kContact;
   constexpr bool kParallelBonds = Model::kBonds == contact::BondKind::kParallel;
+  constexpr bool kMoments = kParallelBonds || kRolling;
   const double dt = dt_;
   const Vec2* pos = pos_.data();
   const Vec2* vel = vel_.data();
   const double* omega = omega_.data();
   const double* radius = radius_.data();
   const int32_t* row = row_start_.data();
+  [[maybe_unused]] const int32_t* pi = pair_i_.data();  // the vector kernel
   const int32_t* pj = pair_j_.data();
   const int32_t* pbond = pair_bond_.data();
   const double* psum = pair_sum_r_.data();
@@ -54,6 +67,396 @@ void World::compute_pair_forces() {
   const int32_t* wrow = wrow_start_.data();
   const bool any_walls = !walls_.empty();
 
+  // What pair p adds to the sums of its row particle i: the force on i, the torque of the
+  // contact's shear force (ai F_s) and the moment of a parallel bond or rolling resistance,
+  // added in that order.
+  struct RowTerms {
+    double fx = 0.0, fy = 0.0, t_contact = 0.0, t_moment = 0.0;
+  };
+  // Pair p of row i (the scalar code). Writes the pair's state and force; returns false for a
+  // pair that adds nothing to i (apart, or a bond that broke with the pair apart).
+  auto pair_scalar = [&](int p, int i, const Vec2 xi, const Vec2 vi, double wi, double ri,
+                         std::vector<BondBreak>& my_breaks, RowTerms& out) -> bool {
+    const int j = pj[p];
+    const Vec2 dx = pos[j] - xi;
+    const double d2 = dot(dx, dx);
+    const double sr = psum[p];
+    int b = -1;
+    if constexpr (Model::kAnyBonds) {
+      b = pbond[p];
+      if (b >= 0 && !bonds[b].intact) b = -1;
+    }
+    // d2 == 0 (coincident centres, rejected at set-up) would have no normal: no force.
+    if ((b < 0 && d2 >= sr * sr) || d2 == 0.0) {
+      pshear[p] = 0.0;
+      if constexpr (kRolling) proll[p] = 0.0;
+      pforce[p] = PairForce{0.0, 0.0, 0.0};
+      return false;
+    }
+    const double d = std::sqrt(d2);
+    const Vec2 nrm = dx * (1.0 / d);
+    const Vec2 t = perp(nrm);
+    const double un = sr - d;
+    const Vec2 dv = vel[j] - vi;
+    double vt = dot(dv, t);
+    double ai = ri, aj = radius[j];
+    if constexpr (kRotation) {
+      ai = ri - 0.5 * un;
+      aj = aj - 0.5 * un;
+      vt -= wi * ai + omega[j] * aj;
+    }
+    double fn = 0.0, kshear = 0.0, root = 0.0;
+    if (un > 0.0) {
+      Normal::force(pkn[p], pks[p], un, fn, kshear, root);
+      if constexpr (Model::kDashpot) fn -= Dashpot::force(pdamp[p], root, dot(dv, nrm));
+    }
+    double fs = pshear[p];
+    bool as_contact = true;
+    // Force and moment of an intact parallel bond (added to the contact's below).
+    double fn_bond = 0.0, fs_bond = 0.0, m_bond = 0.0;
+    bool bond_holds = false;
+    if constexpr (kContactBonds) {
+      if (b >= 0) {
+        Bond& bd = bonds[b];
+        const contact::BondStep st = contact::contact_bond_step(bd, d, vt, dt, pmu[p], kshear, fn, fs);
+        if (st.intact) {
+          as_contact = false;
+        } else {
+          bd.intact = false;
+          my_breaks.push_back(BondBreak{step_, b, i, j, xi + 0.5 * dx, st.mode});
+          // The pair continues as a contact this very step: the stored shear force is
+          // carried over, incremented with the contact stiffness and limited by friction.
+          if (un <= 0.0) {
+            pshear[p] = 0.0;
+            if constexpr (kRolling) proll[p] = 0.0;
+            pforce[p] = PairForce{0.0, 0.0, 0.0};
+            return false;
+          }
+        }
+      }
+    }
+    if constexpr (kParallelBonds) {
+      if (b >= 0) {
+        Bond& bd = bonds[b];
+        ParallelBond& pb = parallel[b];
+        const contact::BondStep st = contact::parallel_bond_step(
+            pb, bd.length, d, vt, omega[j] - wi, dt);
+        if (st.intact) {
+          fn_bond = pb.normal_force;
+          fs_bond = pb.shear_force;
+          m_bond = pb.moment;
+          bond_holds = true;
+        } else {
+          bd.intact = false;
+          my_breaks.push_back(BondBreak{step_, b, i, j, xi + 0.5 * dx, st.mode});
+        }
+      }
+    }
+    double m_roll = 0.0;
+    if (as_contact) {
+      if (kParallelBonds && un <= 0.0) {
+        // A parallel-bonded pair apart: the contact part is open.
+        fn = 0.0;
+        fs = 0.0;
+        if constexpr (kRolling) proll[p] = 0.0;
+      } else {
+        if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
+        fs = contact::coulomb_shear(fs, kshear, vt, dt, pmu[p], fn);
+        if constexpr (kRolling) {
+          m_roll = contact::LinearRolling::moment(proll[p], proll_k[p] * kshear,
+                                                  omega[j] - wi, dt, proll_limit[p] * fn);
+          proll[p] = m_roll;
+        }
+      }
+    }
+    pshear[p] = fs;
+    if constexpr (kParallelBonds) {
+      if (bond_holds) {
+        fn += fn_bond;
+        fs += fs_bond;
+      }
+    }
+    const Vec2 f = fs * t - fn * nrm;  // force on i
+    out.fx = f.x;
+    out.fy = f.y;
+    double tj = aj * fs;
+    if constexpr (kRotation) out.t_contact = ai * fs;
+    if constexpr (kMoments) {
+      const double m = m_bond + m_roll;  // moments on i; j receives -m
+      out.t_moment = m;
+      tj -= m;
+    }
+    pforce[p] = PairForce{f.x, f.y, tj};
+    return true;
+  };
+
+  // The line-wall contacts of particle i, added to its sums.
+  auto walls_of = [&](int i, const Vec2 xi, const Vec2 vi, double wi, double ri, Vec2& fi,
+                      double& ti) {
+    for (int c = wrow[i]; c < wrow[i + 1]; ++c) {
+      const LineWall& w = walls_[wc_wall_[c]];
+      const Vec2 q = closest_point_on_segment(w.p1, w.p2, xi);
+      const Vec2 dx = q - xi;  // from the particle to the wall
+      const double d2 = dot(dx, dx);
+      // A centre beyond a one-sided wall (line_wall.h) is pushed back along its normal.
+      const bool crossed = crossed_wall(w, xi);  // false at once for a two-sided wall
+      if (!crossed && (d2 >= ri * ri || d2 == 0.0)) {
+        wc_shear_[c] = 0.0;
+        if constexpr (kRolling) wc_roll_[c] = 0.0;
+        wc_force_[c] = Vec2{};
+        continue;
+      }
+      const double d = std::sqrt(d2);
+      const Vec2 nrm = crossed ? -allowed_normal(w) : dx * (1.0 / d);
+      const Vec2 t = perp(nrm);
+      const double un = crossed ? ri + d : ri - d;
+      const double ai = ri - 0.5 * un;
+      const Vec2 dv = w.velocity - vi;
+      double vt = dot(dv, t);
+      if constexpr (kRotation) vt -= wi * ai;
+      const PairConstants& pc = materials_.pair(material_[i], w.material);
+      double kn = pc.wall_normal_constant, ks = pc.wall_shear_constant;
+      if constexpr (Model::kLaw == ContactLaw::kHertzMindlin) {
+        const double sq = std::sqrt(2.0 * ri);  // R~ = 2 r for a flat wall
+        kn *= sq;
+        ks *= sq;
+      }
+      double fn, kshear, root;
+      Normal::force(kn, ks, un, fn, kshear, root);
+      if constexpr (Model::kDashpot) {
+        if (pc.dashpot_coefficient > 0.0) {
+          fn -= pc.dashpot_coefficient * dot(dv, nrm);
+        } else if (pc.dashpot > 0.0) {
+          const double sn = Normal::kLaw == ContactLaw::kHertzMindlin ? 1.5 * kn : kn;
+          fn -= Dashpot::force(pc.dashpot * std::sqrt(sn * mass_[i]), root, dot(dv, nrm));
+        }
+      }
+      if (fn < 0.0) fn = 0.0;
+      const double fs = contact::coulomb_shear(wc_shear_[c], kshear, vt, dt, pc.friction, fn);
+      wc_shear_[c] = fs;
+      const Vec2 f = fs * t - fn * nrm;
+      wc_force_[c] = f;
+      fi += f;
+      if constexpr (kRotation) ti += ai * fs;
+      if constexpr (kRolling) {
+        // R_eff = r for a flat wall; the wall does not spin.
+        const double m = contact::LinearRolling::moment(wc_roll_[c],
+                                           pc.rolling_stiffness_factor * kshear * ri * ri,
+                                           -wi, dt, pc.rolling_friction * ri * fn);
+        wc_roll_[c] = m;
+        ti += m;
+      }
+    }
+  };
+
+  // Row i with the scalar code.
+  auto row_scalar = [&](int i, std::vector<BondBreak>& my_breaks) {
+    Vec2 fi{0.0, 0.0};
+    double ti = 0.0;
+    const Vec2 xi = pos[i];
+    const Vec2 vi = vel[i];
+    const double wi = kRotation ? omega[i] : 0.0;
+    const double ri = radius[i];
+    const int pend = row[i + 1];
+    for (int p = row[i]; p < pend; ++p) {
+      RowTerms r;
+      if (!pair_scalar(p, i, xi, vi, wi, ri, my_breaks, r)) continue;
+      fi.x += r.fx;
+      fi.y += r.fy;
+      if constexpr (kRotation) ti += r.t_contact;
+      if constexpr (kMoments) ti += r.t_moment;
+    }
+    if (any_walls) walls_of(i, xi, vi, wi, ri, fi, ti);
+    force_own_[i] = fi;
+    if constexpr (kRotation) torque_own_[i] = ti;
+  };
+
+#if DEMCAL_PAIR_SIMD
+  static_assert(sizeof(PairForce) == 3 * sizeof(double), "PairForce is three packed doubles");
+  constexpr int kChunk = 256;  // pairs per chunk: their terms (8 KB) stay in L1
+  // Pair p of row i with the scalar code; its terms {fx, fy, t_contact, t_moment} into out.
+  auto scalar_lane = [&](int p, int i, double* out, std::vector<BondBreak>& my_breaks) {
+    RowTerms r;
+    pair_scalar(p, i, pos[i], vel[i], kRotation ? omega[i] : 0.0, radius[i], my_breaks, r);
+    out[0] = r.fx;
+    out[1] = r.fy;
+    out[2] = r.t_contact;
+    out[3] = r.t_moment;
+  };
+  // Pairs p .. p + 3 (lanes) of rows li[0..3]; their terms into buf (4 doubles per pair).
+  auto pairs4 = [&](int p, const int32_t* li, double* buf, std::vector<BondBreak>& my_breaks) {
+    using namespace simd;
+    const int32_t* jj = pj + p;
+    // Lanes with an intact bond: a contact bond is computed in its lane (its constants are
+    // gathered here), a parallel bond by the scalar code (fallback), as is a bond that breaks.
+    int fallback = 0, bonded = 0, coulomb = 0, add_shear = 0;
+    alignas(32) double b_len[kLanes] = {}, b_kn[kLanes] = {}, b_ks[kLanes] = {},
+                       b_ten[kLanes] = {}, b_shear[kLanes] = {}, b_comp[kLanes] = {};
+    if constexpr (Model::kAnyBonds) {
+      for (int l = 0; l < kLanes; ++l) {
+        const int b = pbond[p + l];
+        if (b < 0 || !bonds[b].intact) continue;
+        if constexpr (kContactBonds) {
+          const Bond& bd = bonds[b];
+          bonded |= 1 << l;
+          b_len[l] = bd.length;
+          b_kn[l] = bd.normal_stiffness;
+          b_ks[l] = bd.shear_stiffness;
+          b_ten[l] = bd.max_tension;
+          b_shear[l] = bd.max_shear;
+          b_comp[l] = bd.max_compression;
+          if (bd.coulomb) coulomb |= 1 << l;
+          if (bd.add_contact_shear) add_shear |= 1 << l;
+        } else {
+          fallback |= 1 << l;
+        }
+      }
+    }
+    if (fallback == 0xF) {  // four parallel bonds: the scalar code alone
+      for (int l = 0; l < kLanes; ++l) {
+        scalar_lane(p + l, li[l], buf + 4 * l, my_breaks);
+      }
+      return;
+    }
+    V xj, yj, xi, yi;
+    gather_xy(pos, jj, xj, yj);
+    gather_xy(pos, li, xi, yi);
+    const V sr = load(psum + p);
+    const V dx = xj - xi, dy = yj - yi;
+    const V d2 = dx * dx + dy * dy;
+    // Apart: no bond and no overlap (or coincident centres, which have no normal).
+    const V apart = mask_or(mask_andnot(ge(d2, sr * sr), mask_of(bonded)), eq(d2, zero()));
+    if (bits(apart) == 0xF && fallback == 0) {
+      const V z = zero();
+      store(pshear + p, z);
+      if constexpr (kRolling) store(proll + p, z);
+      store_xyz(reinterpret_cast<double*>(pforce + p), z, z, z);
+      store_aos4(buf, z, z, z, z);
+      return;
+    }
+    V vxj, vyj, vxi, vyi;
+    gather_xy(vel, jj, vxj, vyj);
+    gather_xy(vel, li, vxi, vyi);
+    const V d = sqrt(d2);
+    const V inv = splat(1.0) / d;
+    const V nx = dx * inv, ny = dy * inv;
+    const V tx = neg(ny), ty = nx;
+    const V un = sr - d;
+    const V dvx = vxj - vxi, dvy = vyj - vyi;
+    V vt = dvx * tx + dvy * ty;
+    V ai = gather(radius, li), aj = gather(radius, jj);
+    V wi = zero(), wj = zero();
+    if constexpr (kRotation) {
+      wi = gather(omega, li);
+      wj = gather(omega, jj);
+      ai = ai - splat(0.5) * un;
+      aj = aj - splat(0.5) * un;
+      vt = vt - (wi * ai + wj * aj);
+    }
+    const V in_contact = gt(un, zero());
+    const V kn = load(pkn + p), ks = load(pks + p);
+    V fn, kshear;
+    if constexpr (Model::kLaw == ContactLaw::kHertzMindlin) {
+      const V root = sqrt(un);
+      fn = kn * un * root;
+      kshear = ks * root;
+      if constexpr (Dashpot::kKind == contact::DashpotKind::kHertz)
+        fn = fn - load(pdamp + p) * sqrt(root) * (dvx * nx + dvy * ny);
+    } else {
+      fn = kn * un;
+      kshear = ks;
+    }
+    if constexpr (Dashpot::kKind == contact::DashpotKind::kConstant)
+      fn = fn - load(pdamp + p) * (dvx * nx + dvy * ny);
+    fn = select(in_contact, fn, zero());
+    kshear = select(in_contact, kshear, zero());
+    const V fs_old = load(pshear + p);
+    // The contact bond (contact::contact_bond_step) in the bonded lanes.
+    V fn_bond = zero(), fs_bond = zero();
+    if constexpr (kContactBonds) {
+      if (bonded) {
+        const V stretch = d - load(b_len);
+        const V tension = select(gt(stretch, zero()), load(b_kn) * stretch, zero());
+        const V k_bond = load(b_ks) + select(mask_of(add_shear), kshear, zero());
+        fs_bond = fs_old + k_bond * vt * splat(dt);
+        const V broke_t = ge(tension, load(b_ten));
+        const V limit = select(mask_of(coulomb),
+                               load(b_shear) + load(pmu + p) * select(gt(fn, zero()), fn, zero()),
+                               load(b_shear));
+        const V broke_s = ge(abs(fs_bond), limit);
+        const V comp = load(b_comp);
+        const V broke_c = mask_and(gt(comp, zero()), ge(fn, comp));
+        fallback |= bits(mask_or(mask_or(broke_t, broke_s), broke_c)) & bonded;
+        fn_bond = fn - tension;
+      }
+    }
+    fn = select(lt(fn, zero()), zero(), fn);
+    const V lim = load(pmu + p) * fn;
+    const V v = fs_old + kshear * vt * splat(dt);
+    V fs = select(lt(v, neg(lim)), neg(lim), v);
+    fs = select(gt(v, lim), lim, fs);
+    V m_roll = zero();
+    V roll_old = zero();
+    if constexpr (kRolling) {
+      roll_old = load(proll + p);
+      const V rlim = load(proll_limit + p) * fn;
+      const V mv = roll_old + load(proll_k + p) * kshear * (wj - wi) * splat(dt);
+      m_roll = select(lt(mv, neg(rlim)), neg(rlim), mv);
+      m_roll = select(gt(mv, rlim), rlim, m_roll);
+    }
+    V roll_store = m_roll;
+    if constexpr (kContactBonds) {
+      if (bonded) {  // an intact bond replaces the contact's tension, shear and rolling
+        const V bm = mask_of(bonded);
+        fn = select(bm, fn_bond, fn);
+        fs = select(bm, fs_bond, fs);
+        m_roll = select(bm, zero(), m_roll);
+        roll_store = select(bm, roll_old, roll_store);  // not written by a bonded pair
+      }
+    }
+    if constexpr (kParallelBonds) {
+      const V open = le(un, zero());  // the contact part of a pair apart is open
+      fn = select(open, zero(), fn);
+      fs = select(open, zero(), fs);
+      m_roll = select(open, zero(), m_roll);
+      roll_store = m_roll;
+    }
+    fs = select(apart, zero(), fs);
+    V fx = fs * tx - fn * nx;
+    V fy = fs * ty - fn * ny;
+    V tj = aj * fs;
+    V t1 = ai * fs;
+    V t2 = zero();
+    roll_store = select(apart, zero(), roll_store);
+    if constexpr (kMoments) {
+      m_roll = select(apart, zero(), m_roll);
+      t2 = zero() + m_roll;  // m_bond (0) + m_roll, as the scalar code
+      tj = tj - t2;
+    }
+    fx = select(apart, zero(), fx);
+    fy = select(apart, zero(), fy);
+    tj = select(apart, zero(), tj);
+    t1 = select(apart, zero(), t1);
+    t2 = select(apart, zero(), t2);
+    store(pshear + p, fs);
+    if constexpr (kRolling) store(proll + p, roll_store);
+    store_xyz(reinterpret_cast<double*>(pforce + p), fx, fy, tj);
+    store_aos4(buf, fx, fy, t1, t2);
+    if (fallback != 0) {
+      alignas(32) double old_fs[kLanes], old_roll[kLanes];
+      _mm256_store_pd(old_fs, fs_old);
+      _mm256_store_pd(old_roll, roll_old);
+      for (int l = 0; l < kLanes; ++l) {
+        if (!(fallback & (1 << l))) continue;
+        pshear[p + l] = old_fs[l];  // the state before this step, for the scalar code
+        if constexpr (kRolling) proll[p + l] = old_roll[l];
+        scalar_lane(p + l, li[l], buf + 4 * l, my_breaks);
+      }
+    }
+  };
+#endif
+
+  const bool vector_pairs = DEMCAL_PAIR_SIMD && options_.vector_pairs;
   const int* part = balance_pairs_.bounds();
   const int nparts = balance_pairs_.parts();
 #pragma omp parallel num_threads(threads_)
@@ -61,185 +464,54 @@ void World::compute_pair_forces() {
     std::vector<BondBreak>& my_breaks = thread_breaks_[thread_id()];
     const int nt = team_size();
     const double t0 = nparts > 1 ? wall_seconds() : 0.0;
-    for (int blk = thread_id(); blk < nparts; blk += nt)
-    for (int i = part[blk]; i < part[blk + 1]; ++i) {
-      Vec2 fi{0.0, 0.0};
-      double ti = 0.0;
-      const Vec2 xi = pos[i];
-      const Vec2 vi = vel[i];
-      const double wi = kRotation ? omega[i] : 0.0;
-      const double ri = radius[i];
-      const int pend = row[i + 1];
-      for (int p = row[i]; p < pend; ++p) {
-        const int j = pj[p];
-        const Vec2 dx = pos[j] - xi;
-        const double d2 = dot(dx, dx);
-        const double sr = psum[p];
-        int b = -1;
-        if constexpr (Model::kAnyBonds) {
-          b = pbond[p];
-          if (b >= 0 && !bonds[b].intact) b = -1;
+#if DEMCAL_PAIR_SIMD
+    // A block's pairs in chunks (their terms stay in L1), then each row's sums: a scan over
+    // the block's pairs in order that starts a row's sum at +0.0 at its first pair and stores
+    // the running sum for the row at every pair (the last store is the row's sum; rows
+    // without pairs keep the zeros written first). Lanes of the sums: fx, fy, torque.
+    alignas(32) double buf[4 * kChunk];
+    for (int blk = thread_id(); vector_pairs && blk < nparts; blk += nt) {
+      const int i0 = part[blk], i1 = part[blk + 1];
+      for (int r = i0; r < i1; ++r) force_own_[r] = Vec2{0.0, 0.0};
+      if constexpr (kRotation)
+        for (int r = i0; r < i1; ++r) torque_own_[r] = 0.0;
+      const int pa = row[i0], pb = row[i1];
+      simd::V acc = simd::zero();
+      int prev = -1;
+      for (int c0 = pa; c0 < pb; c0 += kChunk) {
+        const int c1 = std::min(c0 + kChunk, pb);
+        int p = c0;
+        for (; p + simd::kLanes <= c1; p += simd::kLanes)
+          pairs4(p, pi + p, buf + 4 * (p - c0), my_breaks);
+        for (; p < c1; ++p) scalar_lane(p, pi[p], buf + 4 * (p - c0), my_breaks);
+        for (p = c0; p < c1; ++p) {
+          const int r = pi[p];
+          const simd::V term = simd::load(buf + 4 * (p - c0));
+          const simd::V first = _mm256_castsi256_pd(_mm256_set1_epi64x(-int64_t{r != prev}));
+          acc = simd::select(first, simd::zero(), acc);
+          prev = r;
+          // + {fx, fy, t_contact, 0}, then + {0, 0, t_moment, 0}: the scalar order.
+          acc = acc + _mm256_blend_pd(term, simd::zero(), 0x8);
+          if constexpr (kMoments)
+            acc = acc + _mm256_blend_pd(simd::zero(), _mm256_permute4x64_pd(term, 0xFF), 0x4);
+          _mm_storeu_pd(&force_own_[r].x, _mm256_castpd256_pd128(acc));
+          if constexpr (kRotation) torque_own_[r] = _mm256_cvtsd_f64(_mm256_permute4x64_pd(acc, 0x2));
         }
-        // d2 == 0 (coincident centres, rejected at set-up) would have no normal: no force.
-        if ((b < 0 && d2 >= sr * sr) || d2 == 0.0) {
-          pshear[p] = 0.0;
-          if constexpr (kRolling) proll[p] = 0.0;
-          pforce[p] = PairForce{0.0, 0.0, 0.0};
-          continue;
-        }
-        const double d = std::sqrt(d2);
-        const Vec2 nrm = dx * (1.0 / d);
-        const Vec2 t = perp(nrm);
-        const double un = sr - d;
-        const Vec2 dv = vel[j] - vi;
-        double vt = dot(dv, t);
-        double ai = ri, aj = radius[j];
-        if constexpr (kRotation) {
-          ai = ri - 0.5 * un;
-          aj = aj - 0.5 * un;
-          vt -= wi * ai + omega[j] * aj;
-        }
-        double fn = 0.0, kshear = 0.0, root = 0.0;
-        if (un > 0.0) {
-          Normal::force(pkn[p], pks[p], un, fn, kshear, root);
-          if constexpr (Model::kDashpot) fn -= Dashpot::force(pdamp[p], root, dot(dv, nrm));
-        }
-        double fs = pshear[p];
-        bool as_contact = true;
-        // Force and moment of an intact parallel bond (added to the contact's below).
-        double fn_bond = 0.0, fs_bond = 0.0, m_bond = 0.0;
-        bool bond_holds = false;
-        if constexpr (kContactBonds) {
-          if (b >= 0) {
-            Bond& bd = bonds[b];
-            const contact::BondStep st = contact::contact_bond_step(bd, d, vt, dt, pmu[p], kshear, fn, fs);
-            if (st.intact) {
-              as_contact = false;
-            } else {
-              bd.intact = false;
-              my_breaks.push_back(BondBreak{step_, b, i, j, xi + 0.5 * dx, st.mode});
-              // The pair continues as a contact this very step: the stored shear force is
-              // carried over, incremented with the contact stiffness and limited by friction.
-              if (un <= 0.0) {
-                pshear[p] = 0.0;
-                if constexpr (kRolling) proll[p] = 0.0;
-                pforce[p] = PairForce{0.0, 0.0, 0.0};
-                continue;
-              }
-            }
-          }
-        }
-        if constexpr (kParallelBonds) {
-          if (b >= 0) {
-            Bond& bd = bonds[b];
-            ParallelBond& pb = parallel[b];
-            const contact::BondStep st = contact::parallel_bond_step(
-                pb, bd.length, d, vt, omega[j] - wi, dt);
-            if (st.intact) {
-              fn_bond = pb.normal_force;
-              fs_bond = pb.shear_force;
-              m_bond = pb.moment;
-              bond_holds = true;
-            } else {
-              bd.intact = false;
-              my_breaks.push_back(BondBreak{step_, b, i, j, xi + 0.5 * dx, st.mode});
-            }
-          }
-        }
-        double m_roll = 0.0;
-        if (as_contact) {
-          if (kParallelBonds && un <= 0.0) {
-            // A parallel-bonded pair apart: the contact part is open.
-            fn = 0.0;
-            fs = 0.0;
-            if constexpr (kRolling) proll[p] = 0.0;
-          } else {
-            if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
-            fs = contact::coulomb_shear(fs, kshear, vt, dt, pmu[p], fn);
-            if constexpr (kRolling) {
-              m_roll = contact::LinearRolling::moment(proll[p], proll_k[p] * kshear,
-                                                      omega[j] - wi, dt, proll_limit[p] * fn);
-              proll[p] = m_roll;
-            }
-          }
-        }
-        pshear[p] = fs;
-        if constexpr (kParallelBonds) {
-          if (bond_holds) {
-            fn += fn_bond;
-            fs += fs_bond;
-          }
-        }
-        const Vec2 f = fs * t - fn * nrm;  // force on i
-        fi += f;
-        double tj = aj * fs;
-        if constexpr (kRotation) ti += ai * fs;
-        if constexpr (kParallelBonds || kRolling) {
-          const double m = m_bond + m_roll;  // moments on i; j receives -m
-          ti += m;
-          tj -= m;
-        }
-        pforce[p] = PairForce{f.x, f.y, tj};
       }
       if (any_walls) {
-        for (int c = wrow[i]; c < wrow[i + 1]; ++c) {
-          const LineWall& w = walls_[wc_wall_[c]];
-          const Vec2 q = closest_point_on_segment(w.p1, w.p2, xi);
-          const Vec2 dx = q - xi;  // from the particle to the wall
-          const double d2 = dot(dx, dx);
-          // A centre beyond a one-sided wall (line_wall.h) is pushed back along its normal.
-          const bool crossed = crossed_wall(w, xi);  // false at once for a two-sided wall
-          if (!crossed && (d2 >= ri * ri || d2 == 0.0)) {
-            wc_shear_[c] = 0.0;
-            if constexpr (kRolling) wc_roll_[c] = 0.0;
-            wc_force_[c] = Vec2{};
-            continue;
-          }
-          const double d = std::sqrt(d2);
-          const Vec2 nrm = crossed ? -allowed_normal(w) : dx * (1.0 / d);
-          const Vec2 t = perp(nrm);
-          const double un = crossed ? ri + d : ri - d;
-          const double ai = ri - 0.5 * un;
-          const Vec2 dv = w.velocity - vi;
-          double vt = dot(dv, t);
-          if constexpr (kRotation) vt -= wi * ai;
-          const PairConstants& pc = materials_.pair(material_[i], w.material);
-          double kn = pc.wall_normal_constant, ks = pc.wall_shear_constant;
-          if constexpr (Model::kLaw == ContactLaw::kHertzMindlin) {
-            const double sq = std::sqrt(2.0 * ri);  // R~ = 2 r for a flat wall
-            kn *= sq;
-            ks *= sq;
-          }
-          double fn, kshear, root;
-          Normal::force(kn, ks, un, fn, kshear, root);
-          if constexpr (Model::kDashpot) {
-            if (pc.dashpot_coefficient > 0.0) {
-              fn -= pc.dashpot_coefficient * dot(dv, nrm);
-            } else if (pc.dashpot > 0.0) {
-              const double sn = Normal::kLaw == ContactLaw::kHertzMindlin ? 1.5 * kn : kn;
-              fn -= Dashpot::force(pc.dashpot * std::sqrt(sn * mass_[i]), root, dot(dv, nrm));
-            }
-          }
-          if (fn < 0.0) fn = 0.0;
-          const double fs = contact::coulomb_shear(wc_shear_[c], kshear, vt, dt, pc.friction, fn);
-          wc_shear_[c] = fs;
-          const Vec2 f = fs * t - fn * nrm;
-          wc_force_[c] = f;
-          fi += f;
-          if constexpr (kRotation) ti += ai * fs;
-          if constexpr (kRolling) {
-            // R_eff = r for a flat wall; the wall does not spin.
-            const double m = contact::LinearRolling::moment(wc_roll_[c],
-                                               pc.rolling_stiffness_factor * kshear * ri * ri,
-                                               -wi, dt, pc.rolling_friction * ri * fn);
-            wc_roll_[c] = m;
-            ti += m;
-          }
+        for (int r = i0; r < i1; ++r) {
+          if (wrow[r] == wrow[r + 1]) continue;
+          Vec2 fi = force_own_[r];
+          double ti = kRotation ? torque_own_[r] : 0.0;
+          walls_of(r, pos[r], vel[r], kRotation ? omega[r] : 0.0, radius[r], fi, ti);
+          force_own_[r] = fi;
+          if constexpr (kRotation) torque_own_[r] = ti;
         }
       }
-      force_own_[i] = fi;
-      if constexpr (kRotation) torque_own_[i] = ti;
     }
+#endif
+    for (int blk = thread_id(); !vector_pairs && blk < nparts; blk += nt)
+      for (int i = part[blk]; i < part[blk + 1]; ++i) row_scalar(i, my_breaks);
     if (nparts > 1 && nt == nparts) balance_pairs_.record(thread_id(), wall_seconds() - t0);
   }
 }

@@ -12,6 +12,7 @@
 #include "solver/contact/contact_stiffness.h"
 #include "solver/deterministic_sum.h"
 #include "solver/hertz_mindlin.h"
+#include "solver/pair_simd.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -615,6 +616,7 @@ void World::rebuild() {
   row_start_.resize(n + 1);
   wrow_start_.resize(n + 1);
   row_start_[0] = wrow_start_[0] = 0;
+  pair_i_.resize(np);
   pair_j_.resize(np);
   pair_bond_.resize(np);
   pair_sum_r_.resize(np);
@@ -669,6 +671,7 @@ void World::rebuild() {
         const int oend = have_old ? old_row[i + 1] : 0;
         for (; p < pend; ++p) {
           const int j = rb.j[p - rb.pair_begin];
+          pair_i_[p] = i;
           pair_j_[p] = j;
           pair_bond_[p] = rb.bond[p - rb.pair_begin];
           const double rj = radius_[j];
@@ -1206,6 +1209,8 @@ std::vector<ContactView> World::contacts() const {
     }
   return out;
 }
+
+bool World::vector_pairs_compiled() { return DEMCAL_PAIR_SIMD != 0; }
 
 }  // namespace demcal
 

@@ -68,6 +68,10 @@ struct WorldOptions {
                             ///<   with rotation = false fixes the spins of its particles
                             ///<   (and when no material rotates, no torque is computed)
   int threads = 0;          ///< OpenMP threads; 0 = the OpenMP default
+  /// true: the four-lane pair kernel where the core was compiled for AVX2 (solver/pair_simd.h);
+  /// false: the scalar kernel. Both give bitwise the same results (a switch for tests and
+  /// benchmarks; scene key simulation.vector_pairs).
+  bool vector_pairs = true;
   // Stability checks (each failing check stops the run with status kUnstable).
   double max_step_fraction = 0.25;   ///< max displacement in one step [radius]
   double energy_growth_factor = 1e4; ///< max kinetic energy ratio between two checks [-]
@@ -195,6 +199,8 @@ class World {
   int64_t step_count() const { return step_; }
   double time() const { return static_cast<double>(step_) * dt_; }
   int threads() const { return threads_; }
+  /// True when the core was compiled with the four-lane pair kernel (WorldOptions::vector_pairs).
+  static bool vector_pairs_compiled();
   int64_t rebuild_count() const { return rebuilds_; }
   /// Pairs in the neighbour list (half list, i < j) and line-wall candidates, as last built.
   int64_t listed_pairs() const { return static_cast<int64_t>(pair_j_.size()); }
@@ -347,8 +353,8 @@ class World {
   int num_active_ = 0;
   bool any_local_ = false, any_viscous_ = false, any_dashpot_ = false, any_rolling_ = false;
 
-  // Pair list (CSR by i; j > i).
-  std::vector<int32_t> row_start_, pair_j_, pair_bond_;
+  // Pair list (CSR by i; j > i; pair_i_[p] is the row of pair p).
+  std::vector<int32_t> row_start_, pair_i_, pair_j_, pair_bond_;
   std::vector<double> pair_sum_r_, pair_kn_, pair_ks_, pair_mu_, pair_damp_, pair_shear_;
   // Rolling resistance (only with rolling): stored moment on i [N m], mu_r R_eff [m] and
   // f R_eff^2 [m^2] (k_r = f k_s R_eff^2).

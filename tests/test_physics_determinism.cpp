@@ -9,7 +9,9 @@
 // the neighbour list is rebuilt several times (measured: 3045 particles, 4341 bonds, 54
 // breaks - 19 in tension, 35 in shear - and 6 list builds).
 // The same scene with the models beyond the paper's (Models::kExtended): rolling resistance
-// on the block, a damping ratio, rotation-free loose grains and parallel bonds in the block.
+// on the block, a damping ratio, rotation-free loose grains and parallel bonds in the block;
+// and with the linear contact law and a constant dashpot (Models::kLinear).
+// The four-lane pair kernel (solver/pair_simd.h) is compared with the scalar one on all three.
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -32,11 +34,12 @@ using testing::Uniform;
 constexpr int kSteps = 300;
 constexpr double kDt = 2.0e-4;  // [s], 0.2 of the critical step estimate (1.0e-3 s)
 
-enum class Models { kPaper, kExtended };
+enum class Models { kPaper, kExtended, kLinear };
 
-WorldSetup busy_scene(int threads, Models models = Models::kPaper) {
+WorldSetup busy_scene(int threads, Models models = Models::kPaper, bool vector_pairs = true) {
   WorldSetup s;
   s.options.threads = threads;
+  s.options.vector_pairs = vector_pairs;
   s.options.gravity = {0.0, -9.8};
   Material rock = hertz_material(0.4, 1.0e8, 0.25, 2500.0);
   rock.name = "rock";
@@ -54,6 +57,16 @@ WorldSetup busy_scene(int threads, Models models = Models::kPaper) {
     loose.restitution = 1.0;
     loose.damping_ratio = 0.1;
     loose.rotation = false;
+  }
+  if (models == Models::kLinear) {
+    // k ~ E r of the Hertz materials; c_n = 0.1 of critical for the loose grains' mass.
+    for (Material* m : {&rock, &loose, &steel}) {
+      m->contact = ContactLaw::kLinear;
+      m->normal_stiffness = m == &steel ? 1.0e9 : 1.0e8;  // [N/m]
+      m->shear_stiffness = 0.5 * m->normal_stiffness;
+    }
+    loose.restitution = 1.0;
+    loose.dashpot_coefficient = 7.0e4;  // [N s/m]
   }
   s.materials = {rock, loose, steel};
   s.groups = {testing::group("rock"), testing::group("loose"),
@@ -110,8 +123,8 @@ BondRule block_bonds(Models models = Models::kPaper) {
   return rule;
 }
 
-World make_world(int threads, Models models = Models::kPaper) {
-  World w(busy_scene(threads, models));
+World make_world(int threads, Models models = Models::kPaper, bool vector_pairs = true) {
+  World w(busy_scene(threads, models, vector_pairs));
   REQUIRE(w.create_bonds(block_bonds(models)) > 3000);
   w.set_time_step(kDt);
   return w;
@@ -270,6 +283,31 @@ TEST_CASE("Rolling resistance, parallel bonds and rotation-free grains: identica
   checkpoint.clear();
   checkpoint.seekg(0);
   CHECK_THROWS_WITH(paper.load_state(checkpoint), Catch::Contains("does not match"));
+}
+
+}  // namespace demcal
+
+namespace demcal {
+
+TEST_CASE("The four-lane pair kernel gives bitwise the results of the scalar kernel", "[physics]") {
+  if (!World::vector_pairs_compiled())
+    WARN("the DEM core was built without AVX2: both runs use the scalar kernel");
+  for (const Models models : {Models::kPaper, Models::kExtended, Models::kLinear}) {
+    for (const int threads : {1, 2}) {
+      INFO("models " << static_cast<int>(models) << ", threads " << threads);
+      World vec = make_world(threads, models, true);
+      World sca = make_world(threads, models, false);
+      run(vec, kSteps);
+      run(sca, kSteps);
+      CHECK(vec.bond_breaks().size() > 0);
+      require_identical(vec, sca);
+      // The whole state, shear and rolling histories of every pair included.
+      std::stringstream a, b;
+      vec.save_state(a);
+      sca.save_state(b);
+      CHECK(a.str() == b.str());
+    }
+  }
 }
 
 }  // namespace demcal

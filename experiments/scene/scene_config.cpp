@@ -155,6 +155,7 @@ class SceneReader {
     if (o.skin < 0.0) s.fail("skin", "must be >= 0 [m] (0 = automatic)");
     o.threads = to_int(s, "threads", s.integer_or("threads", 0));
     if (o.threads < 0) s.fail("threads", "must be >= 0 (0 = the OpenMP default)");
+    o.vector_pairs = s.boolean_or("vector_pairs", true);
 
     if (s.has("domain") && s.has("domain_margin"))
       s.fail("domain_margin", "give either domain or domain_margin, not both");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs the paper's scenes (and the compress and bonded benchmark scenes at 1 and 2 threads)
-# with two binaries and compares every output byte for byte
+# Runs the paper's scenes (and the compress and bonded benchmark scenes at 1 and 2 threads,
+# and their contact-model variants) with two binaries and compares every output byte for byte
 # (summary.json and timing files are skipped, they hold wall-clock times; in the others the
 # output paths and the wall_time/seconds fields are blanked before the comparison).
 set -u
@@ -25,6 +25,15 @@ run beam run data/scenes/bonded_beam.toml
 run compress_1thread run data/bench/compress.toml --threads 1
 run compress_2threads run data/bench/compress.toml --threads 2
 run bonded_2threads run data/bench/bonded.toml --threads 2
+# The contact-model variants of the benchmark scene (scene_variants.sh), 3,000 steps each.
+root=$ROOT
+source "$ROOT/reports/bench/scene_variants.sh"
+variants=(compress_rolling compress_linear compress_dashpot_c compress_norotation bonded_parallel)
+trap 'for v in "${variants[@]}"; do rm -f "$ROOT/data/bench/bw_$v.toml"; done' EXIT
+for v in "${variants[@]}"; do
+  write_bench_variant "$v" "$ROOT/data/bench/bw_$v.toml" 3000
+  run "${v}_2threads" run "data/bench/bw_$v.toml" --threads 2
+done
 run shortening shortening data/shortening/li2022.toml --from ../shared/data/li2022/init5km_xyr.dat --total-shortening 1000
 # Output paths and wall-clock fields blanked (JSON "seconds"/"output_dir"/"run_dir" values,
 # the wall_time_s column of tests.csv), everything else byte for byte.
