@@ -27,8 +27,8 @@ inline double sign_of(double v) { return static_cast<double>((v > 0.0) - (v < 0.
 // With AVX2 (pair_simd.h), a thread takes the pairs of its rows in chunks of kChunk and
 // computes them four at a time, in pair order: each lane does the operations of the scalar
 // code for one pair, in the same order and without fusion, and writes the pair's state and
-// force. A contact bond is computed in its lane too; a lane with a parallel bond, or whose
-// bond breaks, goes to the scalar code of that pair. Then each row sums its pairs' terms in
+// force. Contact and parallel bonds are computed in their lanes too; a lane whose bond breaks
+// goes to the scalar code of that pair. Then each row sums its pairs' terms in
 // pair order, as the scalar kernel does, in a branch-free scan (a data-dependent loop per row
 // cost more than the arithmetic); a pair that is apart adds zeros, which leaves a sum bitwise
 // unchanged (a sum that starts at +0.0 never becomes -0.0).
@@ -287,11 +287,15 @@ void World::compute_pair_forces() {
   auto pairs4 = [&](int p, const int32_t* li, double* buf, std::vector<BondBreak>& my_breaks) {
     using namespace simd;
     const int32_t* jj = pj + p;
-    // Lanes with an intact bond: a contact bond is computed in its lane (its constants are
-    // gathered here), a parallel bond by the scalar code (fallback), as is a bond that breaks.
+    // Lanes with an intact bond: the bond is computed in its lane (its constants and state are
+    // gathered here); a bond that breaks goes to the scalar code (fallback).
     int fallback = 0, bonded = 0, coulomb = 0, add_shear = 0;
+    // Contact bond: L, K_n, K_s, T A, C A, S A. Parallel bond: L0, kn_bar A, ks_bar A,
+    // sigma_c, c_bar in the same arrays, and R, A, I, kn_bar I, tan phi_bar, F_s, M.
     alignas(32) double b_len[kLanes] = {}, b_kn[kLanes] = {}, b_ks[kLanes] = {},
                        b_ten[kLanes] = {}, b_shear[kLanes] = {}, b_comp[kLanes] = {};
+    alignas(32) double q_r[kLanes] = {}, q_area[kLanes] = {}, q_inertia[kLanes] = {},
+                       q_kb[kLanes] = {}, q_tan[kLanes] = {}, q_fs[kLanes] = {}, q_m[kLanes] = {};
     if constexpr (Model::kAnyBonds) {
       for (int l = 0; l < kLanes; ++l) {
         const int b = pbond[p + l];
@@ -308,15 +312,22 @@ void World::compute_pair_forces() {
           if (bd.coulomb) coulomb |= 1 << l;
           if (bd.add_contact_shear) add_shear |= 1 << l;
         } else {
-          fallback |= 1 << l;
+          const ParallelBond& pb = parallel[b];
+          bonded |= 1 << l;
+          b_len[l] = bonds[b].length;
+          b_kn[l] = pb.normal_stiffness;
+          b_ks[l] = pb.shear_stiffness;
+          b_ten[l] = pb.tensile_strength;
+          b_shear[l] = pb.cohesion;
+          q_r[l] = pb.radius;
+          q_area[l] = pb.area;
+          q_inertia[l] = pb.inertia;
+          q_kb[l] = pb.bending_stiffness;
+          q_tan[l] = pb.tan_friction;
+          q_fs[l] = pb.shear_force;
+          q_m[l] = pb.moment;
         }
       }
-    }
-    if (fallback == 0xF) {  // four parallel bonds: the scalar code alone
-      for (int l = 0; l < kLanes; ++l) {
-        scalar_lane(p + l, li[l], buf + 4 * l, my_breaks);
-      }
-      return;
     }
     V xj, yj, xi, yi;
     gather_xy(pos, jj, xj, yj);
@@ -346,6 +357,7 @@ void World::compute_pair_forces() {
     V vt = dvx * tx + dvy * ty;
     V ai = gather(radius, li), aj = gather(radius, jj);
     V wi = zero(), wj = zero();
+    if constexpr (kParallelBonds) wj = gather(omega, jj);  // the bond's dw = omega_j - wi
     if constexpr (kRotation) {
       wi = gather(omega, li);
       wj = gather(omega, jj);
@@ -390,6 +402,20 @@ void World::compute_pair_forces() {
         fn_bond = fn - tension;
       }
     }
+    // The parallel bond (contact::parallel_bond_step) in the bonded lanes.
+    V pb_fn = zero(), pb_fs = zero(), pb_m = zero();
+    if constexpr (kParallelBonds) {
+      if (bonded) {
+        pb_fn = load(b_kn) * (load(b_len) - d);
+        pb_fs = load(q_fs) + load(b_ks) * vt * splat(dt);
+        pb_m = load(q_m) + load(q_kb) * (wj - wi) * splat(dt);
+        const V area = load(q_area);
+        const V sigma = neg(pb_fn) / area + abs(pb_m) * load(q_r) / load(q_inertia);
+        const V broke_t = ge(sigma, load(b_ten));
+        const V broke_s = ge(abs(pb_fs) / area, load(b_shear) + pb_fn / area * load(q_tan));
+        fallback |= bits(mask_or(broke_t, broke_s)) & bonded;
+      }
+    }
     fn = select(lt(fn, zero()), zero(), fn);
     const V lim = load(pmu + p) * fn;
     const V v = fs_old + kshear * vt * splat(dt);
@@ -421,16 +447,26 @@ void World::compute_pair_forces() {
       m_roll = select(open, zero(), m_roll);
       roll_store = m_roll;
     }
-    fs = select(apart, zero(), fs);
-    V fx = fs * tx - fn * nx;
-    V fy = fs * ty - fn * ny;
-    V tj = aj * fs;
-    V t1 = ai * fs;
+    fs = select(apart, zero(), fs);  // the contact's shear force (stored)
+    V ft = fs;                       // with an intact parallel bond's added
+    V m_bond = zero();
+    if constexpr (kParallelBonds) {
+      if (bonded) {
+        const V bm = mask_of(bonded);
+        fn = select(bm, fn + pb_fn, fn);
+        ft = select(bm, fs + pb_fs, fs);
+        m_bond = select(bm, pb_m, zero());
+      }
+    }
+    V fx = ft * tx - fn * nx;
+    V fy = ft * ty - fn * ny;
+    V tj = aj * ft;
+    V t1 = ai * ft;
     V t2 = zero();
     roll_store = select(apart, zero(), roll_store);
     if constexpr (kMoments) {
       m_roll = select(apart, zero(), m_roll);
-      t2 = zero() + m_roll;  // m_bond (0) + m_roll, as the scalar code
+      t2 = m_bond + m_roll;  // as the scalar code
       tj = tj - t2;
     }
     fx = select(apart, zero(), fx);
@@ -442,6 +478,24 @@ void World::compute_pair_forces() {
     if constexpr (kRolling) store(proll + p, roll_store);
     store_xyz(reinterpret_cast<double*>(pforce + p), fx, fy, tj);
     store_aos4(buf, fx, fy, t1, t2);
+    if constexpr (kParallelBonds) {
+      // The new state of the bonds that hold (not of a lane with coincident centres, which
+      // the scalar code leaves alone).
+      const int holds = bonded & ~fallback & ~bits(apart);
+      if (holds) {
+        alignas(32) double nfn[kLanes], nfs[kLanes], nm[kLanes];
+        _mm256_store_pd(nfn, pb_fn);
+        _mm256_store_pd(nfs, pb_fs);
+        _mm256_store_pd(nm, pb_m);
+        for (int l = 0; l < kLanes; ++l) {
+          if (!(holds & (1 << l))) continue;
+          ParallelBond& pb = parallel[pbond[p + l]];
+          pb.normal_force = nfn[l];
+          pb.shear_force = nfs[l];
+          pb.moment = nm[l];
+        }
+      }
+    }
     if (fallback != 0) {
       alignas(32) double old_fs[kLanes], old_roll[kLanes];
       _mm256_store_pd(old_fs, fs_old);
