@@ -57,6 +57,12 @@ inline V gather(const double* a, const int32_t* idx) {
   return _mm256_set_pd(a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]]);
 }
 
+/// The member m of the four objects o[k], one per lane.
+template <class T>
+inline V member(const T* const* o, double T::*m) {
+  return _mm256_set_pd(o[3]->*m, o[2]->*m, o[1]->*m, o[0]->*m);
+}
+
 /// The x and y of v[idx[k]] for the 4 lanes (two 16-byte loads per pair of lanes).
 inline void gather_xy(const Vec2* v, const int32_t* idx, V& x, V& y) {
   const __m128d a0 = _mm_loadu_pd(&v[idx[0]].x);

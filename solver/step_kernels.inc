@@ -283,6 +283,8 @@ void World::compute_pair_forces() {
     out[2] = r.t_contact;
     out[3] = r.t_moment;
   };
+  const Bond no_bond = [] { Bond b; b.intact = false; return b; }();
+  const ParallelBond no_parallel{};
   // Pairs p .. p + 3 (lanes) of rows li[0..3]; their terms into buf (4 doubles per pair).
   auto pairs4 = [&](int p, const int32_t* li, double* buf, std::vector<BondBreak>& my_breaks) {
     using namespace simd;
@@ -290,42 +292,22 @@ void World::compute_pair_forces() {
     // Lanes with an intact bond: the bond is computed in its lane (its constants and state are
     // gathered here); a bond that breaks goes to the scalar code (fallback).
     int fallback = 0, bonded = 0, coulomb = 0, add_shear = 0;
-    // Contact bond: L, K_n, K_s, T A, C A, S A. Parallel bond: L0, kn_bar A, ks_bar A,
-    // sigma_c, c_bar in the same arrays, and R, A, I, kn_bar I, tan phi_bar, F_s, M.
-    alignas(32) double b_len[kLanes] = {}, b_kn[kLanes] = {}, b_ks[kLanes] = {},
-                       b_ten[kLanes] = {}, b_shear[kLanes] = {}, b_comp[kLanes] = {};
-    alignas(32) double q_r[kLanes] = {}, q_area[kLanes] = {}, q_inertia[kLanes] = {},
-                       q_kb[kLanes] = {}, q_tan[kLanes] = {}, q_fs[kLanes] = {}, q_m[kLanes] = {};
+    // The lanes' bonds (a lane without one reads the zeros of no_bond, masked out below).
+    const Bond* bp[kLanes] = {&no_bond, &no_bond, &no_bond, &no_bond};
+    const ParallelBond* qp[kLanes] = {&no_parallel, &no_parallel, &no_parallel, &no_parallel};
     if constexpr (Model::kAnyBonds) {
+      // Without branches: whether a listed pair is bonded is as good as random here.
       for (int l = 0; l < kLanes; ++l) {
         const int b = pbond[p + l];
-        if (b < 0 || !bonds[b].intact) continue;
+        const Bond* bd = b >= 0 ? bonds + b : &no_bond;
+        const int has = bd->intact;  // no_bond is not intact
+        bonded |= has << l;
+        bp[l] = bd;
         if constexpr (kContactBonds) {
-          const Bond& bd = bonds[b];
-          bonded |= 1 << l;
-          b_len[l] = bd.length;
-          b_kn[l] = bd.normal_stiffness;
-          b_ks[l] = bd.shear_stiffness;
-          b_ten[l] = bd.max_tension;
-          b_shear[l] = bd.max_shear;
-          b_comp[l] = bd.max_compression;
-          if (bd.coulomb) coulomb |= 1 << l;
-          if (bd.add_contact_shear) add_shear |= 1 << l;
+          coulomb |= (has & bd->coulomb) << l;
+          add_shear |= (has & bd->add_contact_shear) << l;
         } else {
-          const ParallelBond& pb = parallel[b];
-          bonded |= 1 << l;
-          b_len[l] = bonds[b].length;
-          b_kn[l] = pb.normal_stiffness;
-          b_ks[l] = pb.shear_stiffness;
-          b_ten[l] = pb.tensile_strength;
-          b_shear[l] = pb.cohesion;
-          q_r[l] = pb.radius;
-          q_area[l] = pb.area;
-          q_inertia[l] = pb.inertia;
-          q_kb[l] = pb.bending_stiffness;
-          q_tan[l] = pb.tan_friction;
-          q_fs[l] = pb.shear_force;
-          q_m[l] = pb.moment;
+          qp[l] = b >= 0 ? parallel + b : &no_parallel;
         }
       }
     }
@@ -387,16 +369,17 @@ void World::compute_pair_forces() {
     V fn_bond = zero(), fs_bond = zero();
     if constexpr (kContactBonds) {
       if (bonded) {
-        const V stretch = d - load(b_len);
-        const V tension = select(gt(stretch, zero()), load(b_kn) * stretch, zero());
-        const V k_bond = load(b_ks) + select(mask_of(add_shear), kshear, zero());
+        const V stretch = d - member(bp, &Bond::length);
+        const V tension = select(gt(stretch, zero()), member(bp, &Bond::normal_stiffness) * stretch, zero());
+        const V k_bond = member(bp, &Bond::shear_stiffness) + select(mask_of(add_shear), kshear, zero());
         fs_bond = fs_old + k_bond * vt * splat(dt);
-        const V broke_t = ge(tension, load(b_ten));
+        const V broke_t = ge(tension, member(bp, &Bond::max_tension));
+        const V max_shear = member(bp, &Bond::max_shear);
         const V limit = select(mask_of(coulomb),
-                               load(b_shear) + load(pmu + p) * select(gt(fn, zero()), fn, zero()),
-                               load(b_shear));
+                               max_shear + load(pmu + p) * select(gt(fn, zero()), fn, zero()),
+                               max_shear);
         const V broke_s = ge(abs(fs_bond), limit);
-        const V comp = load(b_comp);
+        const V comp = member(bp, &Bond::max_compression);
         const V broke_c = mask_and(gt(comp, zero()), ge(fn, comp));
         fallback |= bits(mask_or(mask_or(broke_t, broke_s), broke_c)) & bonded;
         fn_bond = fn - tension;
@@ -406,13 +389,13 @@ void World::compute_pair_forces() {
     V pb_fn = zero(), pb_fs = zero(), pb_m = zero();
     if constexpr (kParallelBonds) {
       if (bonded) {
-        pb_fn = load(b_kn) * (load(b_len) - d);
-        pb_fs = load(q_fs) + load(b_ks) * vt * splat(dt);
-        pb_m = load(q_m) + load(q_kb) * (wj - wi) * splat(dt);
-        const V area = load(q_area);
-        const V sigma = neg(pb_fn) / area + abs(pb_m) * load(q_r) / load(q_inertia);
-        const V broke_t = ge(sigma, load(b_ten));
-        const V broke_s = ge(abs(pb_fs) / area, load(b_shear) + pb_fn / area * load(q_tan));
+        pb_fn = member(qp, &ParallelBond::normal_stiffness) * (member(bp, &Bond::length) - d);
+        pb_fs = member(qp, &ParallelBond::shear_force) + member(qp, &ParallelBond::shear_stiffness) * vt * splat(dt);
+        pb_m = member(qp, &ParallelBond::moment) + member(qp, &ParallelBond::bending_stiffness) * (wj - wi) * splat(dt);
+        const V area = member(qp, &ParallelBond::area);
+        const V sigma = neg(pb_fn) / area + abs(pb_m) * member(qp, &ParallelBond::radius) / member(qp, &ParallelBond::inertia);
+        const V broke_t = ge(sigma, member(qp, &ParallelBond::tensile_strength));
+        const V broke_s = ge(abs(pb_fs) / area, member(qp, &ParallelBond::cohesion) + pb_fn / area * member(qp, &ParallelBond::tan_friction));
         fallback |= bits(mask_or(broke_t, broke_s)) & bonded;
       }
     }
