@@ -38,6 +38,10 @@ has few fusable pairs, packed sqrt and div). The bound of a pass is the larger o
 and compute times; "fraction" is bound / measured time. Counts of contacts are those at the
 end of the run: for settle, whose pile forms during the run, they overstate the average work,
 so its fractions are upper estimates. Rebuilds are timed but not modelled.
+The "scalar" rates (machine_roofline.cpp) are of std::sqrt and / as compiled, in dependent
+chains, so they understate scalar throughput: the scalar bound is an estimate, not a limit
+(the four-lane kernel, since 2026-12-18, runs faster than it). The SIMD fraction is the one
+against a limit.
 """
 import csv
 import json
