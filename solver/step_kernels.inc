@@ -76,7 +76,8 @@ void World::compute_pair_forces() {
   // Pair p of row i (the scalar code). Writes the pair's state and force; returns false for a
   // pair that adds nothing to i (apart, or a bond that broke with the pair apart).
   auto pair_scalar = [&](int p, int i, const Vec2 xi, const Vec2 vi, double wi, double ri,
-                         std::vector<BondBreak>& my_breaks, RowTerms& out) -> bool {
+                         std::vector<BondBreak>& my_breaks,
+                         RowTerms& out) __attribute__((always_inline)) -> bool {
     const int j = pj[p];
     const Vec2 dx = pos[j] - xi;
     const double d2 = dot(dx, dx);
