@@ -75,7 +75,7 @@ void World::compute_pair_forces() {
   };
   // Pair p of row i (the scalar code). Writes the pair's state and force; returns false for a
   // pair that adds nothing to i (apart, or a bond that broke with the pair apart).
-  auto pair_scalar = [&](int p, int i, const Vec2 xi, const Vec2 vi, double wi, double ri,
+  auto pair_scalar = [=, this](int p, int i, const Vec2 xi, const Vec2 vi, double wi, double ri,
                          std::vector<BondBreak>& my_breaks,
                          RowTerms& out) __attribute__((always_inline)) -> bool {
     const int j = pj[p];
@@ -192,7 +192,7 @@ void World::compute_pair_forces() {
   };
 
   // The line-wall contacts of particle i, added to its sums.
-  auto walls_of = [&](int i, const Vec2 xi, const Vec2 vi, double wi, double ri, Vec2& fi,
+  auto walls_of = [=, this](int i, const Vec2 xi, const Vec2 vi, double wi, double ri, Vec2& fi,
                       double& ti) {
     for (int c = wrow[i]; c < wrow[i + 1]; ++c) {
       const LineWall& w = walls_[wc_wall_[c]];
@@ -251,7 +251,7 @@ void World::compute_pair_forces() {
   };
 
   // Row i with the scalar code.
-  auto row_scalar = [&](int i, std::vector<BondBreak>& my_breaks) {
+  auto row_scalar = [=, this](int i, std::vector<BondBreak>& my_breaks) {
     Vec2 fi{0.0, 0.0};
     double ti = 0.0;
     const Vec2 xi = pos[i];
@@ -276,7 +276,7 @@ void World::compute_pair_forces() {
   static_assert(sizeof(PairForce) == 3 * sizeof(double), "PairForce is three packed doubles");
   constexpr int kChunk = 256;  // pairs per chunk: their terms (8 KB) stay in L1
   // Pair p of row i with the scalar code; its terms {fx, fy, t_contact, t_moment} into out.
-  auto scalar_lane = [&](int p, int i, double* out, std::vector<BondBreak>& my_breaks) {
+  auto scalar_lane = [=, this](int p, int i, double* out, std::vector<BondBreak>& my_breaks) {
     RowTerms r;
     pair_scalar(p, i, pos[i], vel[i], kRotation ? omega[i] : 0.0, radius[i], my_breaks, r);
     out[0] = r.fx;
@@ -287,7 +287,7 @@ void World::compute_pair_forces() {
   const Bond no_bond = [] { Bond b; b.intact = false; return b; }();
   const ParallelBond no_parallel{};
   // Pairs p .. p + 3 (lanes) of rows li[0..3]; their terms into buf (4 doubles per pair).
-  auto pairs4 = [&](int p, const int32_t* li, double* buf, std::vector<BondBreak>& my_breaks) {
+  auto pairs4 = [=, this](int p, const int32_t* li, double* buf, std::vector<BondBreak>& my_breaks) {
     using namespace simd;
     const int32_t* jj = pj + p;
     // Lanes with an intact bond: the bond is computed in its lane (its constants and state are
