@@ -319,7 +319,8 @@ void World::compute_pair_forces() {
     const V dx = xj - xi, dy = yj - yi;
     const V d2 = dx * dx + dy * dy;
     // Apart: no bond and no overlap (or coincident centres, which have no normal).
-    const V apart = mask_or(mask_andnot(ge(d2, sr * sr), mask_of(bonded)), eq(d2, zero()));
+    const V bonded_lanes = mask_of(bonded);
+    const V apart = mask_or(mask_andnot(ge(d2, sr * sr), bonded_lanes), eq(d2, zero()));
     if (bits(apart) == 0xF && fallback == 0) {
       const V z = zero();
       store(pshear + p, z);
@@ -417,7 +418,7 @@ void World::compute_pair_forces() {
     V roll_store = m_roll;
     if constexpr (kContactBonds) {
       if (bonded) {  // an intact bond replaces the contact's tension, shear and rolling
-        const V bm = mask_of(bonded);
+        const V bm = bonded_lanes;
         fn = select(bm, fn_bond, fn);
         fs = select(bm, fs_bond, fs);
         m_roll = select(bm, zero(), m_roll);
@@ -436,7 +437,7 @@ void World::compute_pair_forces() {
     V m_bond = zero();
     if constexpr (kParallelBonds) {
       if (bonded) {
-        const V bm = mask_of(bonded);
+        const V bm = bonded_lanes;
         fn = select(bm, fn + pb_fn, fn);
         ft = select(bm, fs + pb_fs, fs);
         m_bond = select(bm, pb_m, zero());
@@ -510,9 +511,10 @@ void World::compute_pair_forces() {
     alignas(32) double buf[4 * kChunk];
     for (int blk = thread_id(); vector_pairs && blk < nparts; blk += nt) {
       const int i0 = part[blk], i1 = part[blk + 1];
-      for (int r = i0; r < i1; ++r) force_own_[r] = Vec2{0.0, 0.0};
-      if constexpr (kRotation)
-        for (int r = i0; r < i1; ++r) torque_own_[r] = 0.0;
+      for (int r = i0; r < i1; ++r) {
+        force_own_[r] = Vec2{0.0, 0.0};
+        if constexpr (kRotation) torque_own_[r] = 0.0;
+      }
       const int pa = row[i0], pb = row[i1];
       simd::V acc = simd::zero();
       int prev = -1;
@@ -528,8 +530,9 @@ void World::compute_pair_forces() {
           const simd::V first = _mm256_castsi256_pd(_mm256_set1_epi64x(-int64_t{r != prev}));
           acc = simd::select(first, simd::zero(), acc);
           prev = r;
-          // + {fx, fy, t_contact, 0}, then + {0, 0, t_moment, 0}: the scalar order.
-          acc = acc + _mm256_blend_pd(term, simd::zero(), 0x8);
+          // + {fx, fy, t_contact, t_moment}, then + {0, 0, t_moment, 0}: the scalar order in
+          // the lanes read (fx, fy, torque); lane 3 is never read.
+          acc = acc + term;
           if constexpr (kMoments)
             acc = acc + _mm256_blend_pd(simd::zero(), _mm256_permute4x64_pd(term, 0xFF), 0x4);
           _mm_storeu_pd(&force_own_[r].x, _mm256_castpd256_pd128(acc));
