@@ -60,6 +60,12 @@ add_subdirectory(solver)
 add_subdirectory(experiments)
 add_subdirectory(calibration)
 add_subdirectory(apps)
+# The Python module (apps/python, docs/python.md): on when pybind11 and the Python headers
+# are found. Its extension links the static libraries, so they are position independent.
+option(DEMCAL_PYTHON "Build the Python module demcal (needs python3-pybind11, python3-dev)" ON)
+if(DEMCAL_PYTHON)
+  add_subdirectory(apps/python)
+endif()
 if(DEMCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -19,3 +19,13 @@ set_tests_properties(unit slow PROPERTIES ENVIRONMENT "DEMCAL_SHARED_DIR=${DEMCA
 # apps/lab_command.h): the command's sources are compiled into the tests as well.
 target_sources(demcal_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/lab_command.cpp ${CMAKE_SOURCE_DIR}/apps/figure_script.cpp)
 target_link_libraries(demcal_tests PRIVATE CLI11::CLI11)
+
+# The Python module's tests (tests/python, pytest): each binding against the command's output
+# on small cases. Only when the module is built (apps/python).
+if(DEMCAL_PYTHON_BUILT)
+  add_test(NAME python COMMAND ${DEMCAL_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEMCAL_BINARY=$<TARGET_FILE:demcal>;DEMCAL_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_WAIT_POLICY=PASSIVE")
+  add_dependencies(demcal_tests demcal_python)
+endif()

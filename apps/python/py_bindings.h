@@ -1,0 +1,11 @@
+// The parts of the Python module (module.cpp registers them). One file per concept:
+// py_material.cpp (material files), py_scene.cpp (scenes, runs and stepping a World).
+#pragma once
+#include <pybind11/pybind11.h>
+
+namespace demcal::python {
+
+void register_material(pybind11::module_& m);
+void register_scene(pybind11::module_& m);
+
+}  // namespace demcal::python

@@ -1,0 +1,96 @@
+"""demcal.Scene and demcal.World against `demcal run` on small scenes: the same files, the
+same bits."""
+import csv
+import filecmp
+
+import numpy as np
+import pytest
+
+import demcal
+
+# Output files that hold wall-clock times (never part of a result).
+TIMED = {"summary.json"}
+
+
+def compare_folders(a, b):
+    names = sorted(p.name for p in a.iterdir())
+    assert names == sorted(p.name for p in b.iterdir())
+    for name in names:
+        if name in TIMED:
+            continue
+        if name == "resolved_scene.json":
+            # Holds the output folder's path.
+            ta = (a / name).read_text().replace(str(a), "OUT")
+            tb = (b / name).read_text().replace(str(b), "OUT")
+            assert ta == tb, name
+            continue
+        assert filecmp.cmp(a / name, b / name, shallow=False), name
+
+
+@pytest.mark.parametrize("scene_file", ["data/scenes/two_discs.toml", "data/scenes/bonded_beam.toml"])
+def test_run_writes_what_the_command_writes(source, tmp_path, demcal_command, scene_file):
+    demcal_command("run", source / scene_file, "--out", tmp_path / "cli", "--quiet")
+    summary = demcal.load_scene(source / scene_file).run(out=tmp_path / "py")
+    assert summary["termination"] == "completed"
+    compare_folders(tmp_path / "cli", tmp_path / "py")
+
+
+def last_snapshot(folder):
+    snaps = sorted(folder.glob("particles_*.csv"))
+    with open(snaps[-1]) as f:
+        rows = list(csv.DictReader(f))
+    return int(snaps[-1].stem.split("_")[1]), rows
+
+
+def test_stepping_from_python_gives_the_run_s_state(source, tmp_path, demcal_command):
+    scene_file = source / "data/scenes/bonded_beam.toml"
+    demcal_command("run", scene_file, "--out", tmp_path / "cli", "--quiet")
+    steps, rows = last_snapshot(tmp_path / "cli")
+    world = demcal.load_scene(scene_file).world()
+    calls = []
+    assert world.step(steps, progress=lambda done, n: calls.append((done, n)))
+    assert world.step_count == steps
+    assert calls[-1] == (steps, steps) and len(calls) == -(-steps // 500)
+    x = world.positions
+    v = world.velocities
+    assert x.shape == (world.num_particles, 2)
+    # The snapshot prints every number in its shortest round-trip form: equal means bitwise.
+    for k, row in enumerate(rows):
+        assert int(row["id"]) == k
+        assert float(row["x[m]"]) == x[k, 0] and float(row["y[m]"]) == x[k, 1]
+        assert float(row["vx[m/s]"]) == v[k, 0] and float(row["vy[m/s]"]) == v[k, 1]
+        assert float(row["omega[rad/s]"]) == world.spins[k]
+        assert float(row["r[m]"]) == world.radii[k]
+    # Bonds and breaks: as breaks.csv.
+    with open(tmp_path / "cli" / "breaks.csv") as f:
+        breaks = list(csv.DictReader(f))
+    b = world.breaks
+    assert len(breaks) == len(b["step"]) > 0
+    for k, row in enumerate(breaks):
+        assert int(row["step"]) == b["step"][k] and int(row["bond"]) == b["bond"][k]
+        assert row["mode"] == b["mode"][k]
+        assert float(row["x[m]"]) == b["x"][k]
+    bonds = world.bonds
+    assert len(bonds["i"]) == world.bonds_created
+    assert (~bonds["intact"]).sum() == len(breaks)
+
+
+def test_constant_arrays_are_read_only_views(source):
+    world = demcal.load_scene(source / "data/scenes/two_discs.toml").world()
+    r = world.radii
+    assert not r.flags.writeable and not r.flags.owndata
+    with pytest.raises(ValueError):
+        r[0] = 1.0
+    del world  # the view keeps the World alive
+    assert r[0] == 0.01
+    assert np.all(r > 0)
+
+
+def test_a_bad_scene_names_file_and_key(source, tmp_path):
+    bad = tmp_path / "bad.toml"
+    text = (source / "data/scenes/two_discs.toml").read_text()
+    bad.write_text(text.replace("steps = 2000", "steps = 2000\nstepz = 10", 1))
+    with pytest.raises(demcal.ConfigError) as err:
+        demcal.load_scene(bad)
+    assert err.value.file.endswith("bad.toml")
+    assert err.value.key == "simulation.stepz"
