@@ -321,7 +321,7 @@ void World::compute_pair_forces() {
     // Apart: no bond and no overlap (or coincident centres, which have no normal).
     const V bonded_lanes = mask_of(bonded);
     const V apart = mask_or(mask_andnot(ge(d2, sr * sr), bonded_lanes), eq(d2, zero()));
-    if (bits(apart) == 0xF && fallback == 0) {
+    if (bits(apart) == 0xF) {  // (no lane has gone to the scalar code yet)
       const V z = zero();
       store(pshear + p, z);
       if constexpr (kRolling) store(proll + p, z);
@@ -341,10 +341,10 @@ void World::compute_pair_forces() {
     V vt = dvx * tx + dvy * ty;
     V ai = gather(radius, li), aj = gather(radius, jj);
     V wi = zero(), wj = zero();
-    if constexpr (kParallelBonds) wj = gather(omega, jj);  // the bond's dw = omega_j - wi
+    // omega_j once: for the rotation terms and for a parallel bond's dw = omega_j - wi.
+    if constexpr (kRotation || kParallelBonds) wj = gather(omega, jj);
     if constexpr (kRotation) {
       wi = gather(omega, li);
-      wj = gather(omega, jj);
       ai = ai - splat(0.5) * un;
       aj = aj - splat(0.5) * un;
       vt = vt - (wi * ai + wj * aj);

@@ -18,6 +18,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -102,8 +104,10 @@ void register_scene(py::module_& m) {
           "world",
           [](const scene::SceneDescription& s, int threads) {
             PyWorld w;
-            py::gil_scoped_release release;
-            w.prepared = std::make_unique<scene::PreparedWorld>(scene::build_world(s, threads));
+            {
+              py::gil_scoped_release release;
+              w.prepared = std::make_unique<scene::PreparedWorld>(scene::build_world(s, threads));
+            }
             return w;
           },
           py::arg("threads") = -1,
@@ -126,9 +130,8 @@ void register_scene(py::module_& m) {
               const int64_t block = std::min(kStepBlock, n - done);
               {
                 py::gil_scoped_release release;
-                for (int64_t k = 0; k < block && ok; ++k) ok = w.step();
+                for (int64_t k = 0; k < block && ok; ++k, ++done) ok = w.step();
               }
-              done += block;
               if (PyErr_CheckSignals() != 0) throw py::error_already_set();
               if (!progress.is_none()) progress(done, n);
             }
