@@ -1,5 +1,5 @@
 # The command-line program `demcal` (subcommands in apps/*.cpp).
-add_executable(demcal demcal.cpp run_command.cpp mohr_coulomb_command.cpp biaxial_command.cpp figure_script.cpp
+add_executable(demcal demcal.cpp run_command.cpp mohr_coulomb_command.cpp biaxial_command.cpp biaxial_options.cpp figure_script.cpp
   calibrate_command.cpp analyze_command.cpp basal_friction_command.cpp critical_taper_command.cpp
   lab_command.cpp
   sensitivity_command.cpp shortening_command.cpp wait_policy.cpp)

@@ -119,34 +119,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
     err << "error: --paper " << a.paper_peaks << ": no such file\n";
     return kExitInvalidInput;
   }
-  calibration::BiaxialSuiteOptions o = calibration::suite_profile(
-      a.profile == "fast" ? calibration::SuiteProfile::kFast : calibration::SuiteProfile::kPaper);
-  o.confining_pressures.clear();
-  for (double p : a.pressures_mpa) o.confining_pressures.push_back(p * 1e6);
-  o.seeds.clear();
-  for (int k = 0; k < a.seeds; ++k) o.seeds.push_back(a.seed + static_cast<uint64_t>(k));
-  calibration::apply_laboratory_defaults(material, o);
-  if (!std::isnan(a.width)) o.specimen.width = a.width;
-  if (!std::isnan(a.height)) o.specimen.height = a.height;
-  if (!std::isnan(a.compaction_mpa)) o.specimen.compaction_stress = a.compaction_mpa * 1e6;
-  o.specimen.friction = a.preparation_friction;
-  o.specimen.threads = a.threads;
-  if (!std::isnan(a.dt)) o.test.dt = a.dt;
-  o.test.dt_retries = a.dt_retries;
-  if (a.averaging_steps > 0) o.test.averaging_steps = a.averaging_steps;
-  if (!std::isnan(a.membrane_stiffness)) o.test.membrane.stiffness_factor = a.membrane_stiffness;
-  o.test.membrane.clamp_ends = a.membrane_ends == "clamped";
-  o.test.membrane.anchor_ends = a.membrane_ends == "anchored";
-  o.test.boundary = a.boundary == "membrane" ? biaxial::BiaxialOptions::Boundary::kMembrane
-                                             : biaxial::BiaxialOptions::Boundary::kRigid;
-  if (!std::isnan(a.strain_rate)) o.test.strain_rate = a.strain_rate;
-  if (!std::isnan(a.max_strain)) o.test.max_axial_strain = a.max_strain;
-  if (!std::isnan(a.post_peak_stop)) o.test.post_peak_stop_fraction = a.post_peak_stop;
-  o.test.wall_friction = a.wall_friction;
-  o.test.gravity = a.gravity;
-  o.test.bond_after_confinement = a.bond_after_confinement;
-  o.test.threads = a.threads;
-  o.jobs = a.jobs;
+  const calibration::BiaxialSuiteOptions o = biaxial_suite_options(a, material);
   std::string problem;
   if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";
@@ -154,9 +127,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
   }
   const std::filesystem::path dir = a.out.empty() ? "out/biaxial_" + material.name : a.out;
   try {
-    std::filesystem::create_directories(dir);
-    biaxial::write_material_file(material, dir / "material.toml",
-                                 "Material of this run, as read from " + a.material);
+    std::filesystem::create_directories(dir);  // before the tests: a bad folder fails at once
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitError;
@@ -178,7 +149,7 @@ int run_biaxial_command(const BiaxialArguments& a, std::ostream& out, std::ostre
     return kExitInvalidInput;
   }
   try {
-    calibration::write_suite_outputs(r, o, a.material, dir);
+    write_biaxial_outputs(material, a.material, r, o, dir);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitError;

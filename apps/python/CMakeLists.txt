@@ -17,13 +17,15 @@ endif()
 
 # The extension links the static libraries: they must be position independent (-fPIC; the
 # arithmetic, and so every result, is the same as with Debian's default -fPIE).
-set_target_properties(demcal_solver demcal_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(demcal_solver demcal_experiments demcal_calibration PROPERTIES
+                      POSITION_INDEPENDENT_CODE ON)
 set(DEMCAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/demcal)
-pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp)
+pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp py_biaxial.cpp
+                    ../biaxial_options.cpp)
 set_target_properties(demcal_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${DEMCAL_PYTHON_DIR})
-target_link_libraries(demcal_python PRIVATE demcal_experiments)
-target_include_directories(demcal_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(demcal_python PRIVATE demcal_calibration demcal_experiments)
+target_include_directories(demcal_python PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/apps)
 # The pure-Python part of the package, copied beside the extension at build time.
 add_custom_command(TARGET demcal_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/demcal/__init__.py

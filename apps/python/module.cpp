@@ -28,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   });
   demcal::python::register_material(m);
   demcal::python::register_scene(m);
+  demcal::python::register_biaxial(m);
 }

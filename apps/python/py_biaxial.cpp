@@ -1,0 +1,135 @@
+// demcal.biaxial: the biaxial suite of `demcal biaxial` (calibration/biaxial_suite.h) from
+// Python, from the same arguments through the same translation (apps/biaxial_options.h), so
+// it runs the same tests and gives the same numbers, and with `out` writes the same files.
+//
+//   r = demcal.biaxial("data/materials/li2022.toml", profile="fast", pressures_mpa=[10, 40])
+//   r["envelope"]["cohesion"], r["envelope"]["friction_angle_deg"]   # [Pa], [deg]
+//   r["table"]["peak_deviator"]                                       # numpy, one per test
+//
+// The keyword arguments are the command's options with '-' as '_' (docs/python.md lists
+// them); an unknown one is a TypeError naming it. The result is summary.json's dict
+// (calibration/suite_report.h), to which demcal/__init__.py adds the per-test table.
+// The suite releases the GIL; progress(test, done, total) is called (with the GIL) as each
+// test finishes, from the worker that ran it.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <functional>
+#include <map>
+#include <string>
+
+#include "biaxial_options.h"
+#include "calibration/suite_report.h"
+#include "experiments/material/material_file.h"
+#include "py_bindings.h"
+
+namespace py = pybind11;
+
+namespace demcal::python {
+
+namespace {
+
+using cli::BiaxialArguments;
+
+// The arguments Python may set, by name, each with its setter.
+const std::map<std::string, std::function<void(BiaxialArguments&, const py::handle&)>>& setters() {
+  static const std::map<std::string, std::function<void(BiaxialArguments&, const py::handle&)>> s = {
+      {"pressures_mpa", [](BiaxialArguments& a, const py::handle& v) { a.pressures_mpa = v.cast<std::vector<double>>(); }},
+      {"seed", [](BiaxialArguments& a, const py::handle& v) { a.seed = v.cast<uint64_t>(); }},
+      {"seeds", [](BiaxialArguments& a, const py::handle& v) { a.seeds = v.cast<int>(); }},
+      {"width", [](BiaxialArguments& a, const py::handle& v) { a.width = v.cast<double>(); }},
+      {"height", [](BiaxialArguments& a, const py::handle& v) { a.height = v.cast<double>(); }},
+      {"compaction_mpa", [](BiaxialArguments& a, const py::handle& v) { a.compaction_mpa = v.cast<double>(); }},
+      {"preparation_friction", [](BiaxialArguments& a, const py::handle& v) { a.preparation_friction = v.cast<double>(); }},
+      {"profile", [](BiaxialArguments& a, const py::handle& v) { a.profile = v.cast<std::string>(); }},
+      {"strain_rate", [](BiaxialArguments& a, const py::handle& v) { a.strain_rate = v.cast<double>(); }},
+      {"max_strain", [](BiaxialArguments& a, const py::handle& v) { a.max_strain = v.cast<double>(); }},
+      {"post_peak_stop", [](BiaxialArguments& a, const py::handle& v) { a.post_peak_stop = v.cast<double>(); }},
+      {"dt", [](BiaxialArguments& a, const py::handle& v) { a.dt = v.cast<double>(); }},
+      {"dt_retries", [](BiaxialArguments& a, const py::handle& v) { a.dt_retries = v.cast<int>(); }},
+      {"averaging_steps", [](BiaxialArguments& a, const py::handle& v) { a.averaging_steps = v.cast<int>(); }},
+      {"boundary", [](BiaxialArguments& a, const py::handle& v) { a.boundary = v.cast<std::string>(); }},
+      {"membrane_stiffness", [](BiaxialArguments& a, const py::handle& v) { a.membrane_stiffness = v.cast<double>(); }},
+      {"membrane_ends", [](BiaxialArguments& a, const py::handle& v) { a.membrane_ends = v.cast<std::string>(); }},
+      {"wall_friction", [](BiaxialArguments& a, const py::handle& v) { a.wall_friction = v.cast<double>(); }},
+      {"gravity", [](BiaxialArguments& a, const py::handle& v) { a.gravity = v.cast<double>(); }},
+      {"bond_after_confinement", [](BiaxialArguments& a, const py::handle& v) { a.bond_after_confinement = v.cast<bool>(); }},
+      {"threads", [](BiaxialArguments& a, const py::handle& v) { a.threads = v.cast<int>(); }},
+      {"jobs", [](BiaxialArguments& a, const py::handle& v) { a.jobs = v.cast<int>(); }},
+  };
+  return s;
+}
+
+// The command line's checks of the choices (CLI::IsMember there).
+void check_choice(const std::string& key, const std::string& value,
+                  std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* c : allowed) {
+    if (value == c) return;
+    list += std::string(list.empty() ? "" : ", ") + c;
+  }
+  throw py::value_error("biaxial: " + key + " = '" + value + "': must be one of " + list);
+}
+
+}  // namespace
+
+void register_biaxial(py::module_& m) {
+  m.def(
+      "_biaxial",
+      [](py::object material_arg, std::optional<std::filesystem::path> out, py::object progress,
+         py::kwargs kwargs) {
+        BiaxialArguments a;
+        material::DemMaterial mat;
+        if (py::isinstance<material::DemMaterial>(material_arg)) {
+          mat = material_arg.cast<material::DemMaterial>();
+          a.material = "<python: demcal.Material '" + mat.name + "'>";
+        } else {
+          a.material = material_arg.cast<std::filesystem::path>().string();
+          mat = material::read_material_file(a.material);
+        }
+        for (const auto& item : kwargs) {
+          const std::string key = py::str(item.first);
+          const auto it = setters().find(key);
+          if (it == setters().end())
+            throw py::type_error("biaxial: unknown option '" + key + "' (docs/python.md lists them)");
+          it->second(a, item.second);
+        }
+        check_choice("profile", a.profile, {"paper", "fast"});
+        check_choice("boundary", a.boundary, {"rigid", "membrane"});
+        check_choice("membrane_ends", a.membrane_ends, {"free", "anchored", "clamped"});
+        const calibration::BiaxialSuiteOptions o = cli::biaxial_suite_options(a, mat);
+        std::string problem;
+        if (!o.IsValid(&problem)) throw py::value_error("biaxial: " + problem);
+        calibration::SuiteProgress on_test;
+        if (!progress.is_none())
+          on_test = [&progress](const calibration::SuiteTest& t, int done, int total) {
+            py::gil_scoped_acquire acquire;
+            try {
+              progress(py::dict(py::arg("seed") = t.seed,
+                              py::arg("confining_pressure") = t.confining_pressure,
+                              py::arg("termination") = biaxial::to_string(t.result.summary.termination),
+                              py::arg("peak_deviator") = t.result.peak_deviator),
+                       done, total);
+            } catch (py::error_already_set& e) {
+              // An exception cannot cross the suite's worker threads: Python reports it as
+              // unraisable (on stderr) and the suite goes on.
+              e.discard_as_unraisable("demcal.biaxial progress callback");
+            }
+          };
+        calibration::BiaxialSuiteResult r;
+        {
+          py::gil_scoped_release release;
+          r = calibration::run_biaxial_suite(mat, o, on_test);
+          if (out && r.status != calibration::BiaxialSuiteResult::kInvalidInput)
+            cli::write_biaxial_outputs(mat, a.material, r, o, *out);
+        }
+        if (r.status == calibration::BiaxialSuiteResult::kInvalidInput)
+          throw py::value_error("biaxial: " + r.message);
+        return py::module_::import("json").attr("loads")(
+            calibration::suite_summary_json(r, o, a.material).dump());
+      },
+      py::arg("material"), py::arg("out") = py::none(), py::arg("progress") = py::none());
+}
+
+}  // namespace demcal::python
