@@ -20,7 +20,7 @@ endif()
 set_target_properties(demcal_solver demcal_experiments demcal_calibration PROPERTIES
                       POSITION_INDEPENDENT_CODE ON)
 set(DEMCAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/demcal)
-pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp py_biaxial.cpp
+pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp py_biaxial.cpp py_objective.cpp
                     ../biaxial_options.cpp)
 set_target_properties(demcal_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${DEMCAL_PYTHON_DIR})

@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   demcal::python::register_material(m);
   demcal::python::register_scene(m);
   demcal::python::register_biaxial(m);
+  demcal::python::register_objective(m);
 }

@@ -1,6 +1,6 @@
 // The parts of the Python module (module.cpp registers them). One file per concept:
 // py_material.cpp (material files), py_scene.cpp (scenes, runs and stepping a World),
-// py_biaxial.cpp (the biaxial suite).
+// py_biaxial.cpp (the biaxial suite), py_objective.cpp (a campaign's objective).
 #pragma once
 #include <pybind11/pybind11.h>
 
@@ -9,5 +9,6 @@ namespace demcal::python {
 void register_material(pybind11::module_& m);
 void register_scene(pybind11::module_& m);
 void register_biaxial(pybind11::module_& m);
+void register_objective(pybind11::module_& m);
 
 }  // namespace demcal::python

@@ -13,7 +13,7 @@ import pytest
 SOURCE = pathlib.Path(os.environ.get("DEMCAL_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def source():
     return SOURCE
 

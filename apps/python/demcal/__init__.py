@@ -14,6 +14,7 @@ from ._core import (  # noqa: F401
     load_scene,
     parse_scene,
     World,
+    Objective,
 )
 
 import numpy as _np
