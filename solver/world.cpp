@@ -871,6 +871,19 @@ void World::set_external_force(int id, const Vec2& force) {
   external_force_[index_of_[id]] = force;
 }
 
+void World::set_velocity(int id, const Vec2& velocity, double spin) {
+  if (id < 0 || id >= num_particles())
+    throw std::out_of_range("set_velocity: no particle " + std::to_string(id));
+  if (!is_finite(velocity) || !std::isfinite(spin))
+    throw std::invalid_argument("set_velocity: particle " + std::to_string(id) +
+                                ": non-finite velocity or spin");
+  const int k = index_of_[id];
+  if (!(fix_[k] & kFixX)) vel_[k].x = velocity.x;
+  if (!(fix_[k] & kFixY)) vel_[k].y = velocity.y;
+  if (!(fix_[k] & kFixSpin) && rotation_ && materials_[material_[k]].rotation) omega_[k] = spin;
+  ++version_;
+}
+
 Vec2 World::remove_mean_velocity() {
   double m = 0.0;
   Vec2 p{};

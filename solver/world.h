@@ -244,6 +244,11 @@ class World {
   /// current positions). Not part of a checkpoint: the caller sets it again after
   /// load_state(). A world in which this was never called pays nothing for it.
   void set_external_force(int id, const Vec2& force);
+  /// Sets the velocity [m/s] and spin [rad/s] of particle `id` from the next step on (e.g. from
+  /// a script between steps). A component fixed by the particle's group keeps its prescribed
+  /// value, and a particle that does not rotate keeps spin 0. Throws std::out_of_range for an
+  /// unknown id and std::invalid_argument for a non-finite value. Never called by a step.
+  void set_velocity(int id, const Vec2& velocity, double spin);
   /// Sets every external force to zero (the cost stays until the world ends).
   void clear_external_forces();
   /// Subtracts the mass-weighted mean velocity of the active particles that are free in both

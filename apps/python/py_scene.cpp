@@ -215,7 +215,75 @@ void register_scene(py::module_& m) {
           "Bond breaks so far, as breaks.csv: dict of arrays step (the step count at the end of "
           "the step in which the bond broke), bond (index into bonds), x, y [m] (the "
           "contact point), mode ('tension', 'shear', 'compression')")
-      .def("kinetic_energy", [](PyWorld& pw) { return pw.w().kinetic_energy(); }, "[J]");
+      .def("kinetic_energy", [](PyWorld& pw) { return pw.w().kinetic_energy(); }, "[J]")
+      .def(
+          "set_velocities",
+          [](PyWorld& pw, py::array_t<double, py::array::c_style | py::array::forcecast> velocities,
+             std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> spins,
+             std::optional<std::vector<int>> ids) {
+            World& w = pw.w();
+            std::vector<int> which;
+            if (ids) {
+              which = *ids;
+            } else {
+              which.resize(static_cast<std::size_t>(w.num_particles()));
+              for (int k = 0; k < w.num_particles(); ++k) which[k] = k;
+            }
+            const auto m = static_cast<py::ssize_t>(which.size());
+            if (velocities.ndim() != 2 || velocities.shape(0) != m || velocities.shape(1) != 2)
+              throw py::value_error("set_velocities: velocities must have shape (" +
+                                    std::to_string(m) + ", 2)");
+            if (spins && (spins->ndim() != 1 || spins->shape(0) != m))
+              throw py::value_error("set_velocities: spins must have shape (" + std::to_string(m) + ",)");
+            const auto v = velocities.unchecked<2>();
+            const std::vector<double>& now = w.spins();
+            const std::vector<double> old_spins(now.begin(), now.end());
+            for (py::ssize_t k = 0; k < m; ++k) {
+              const int id = which[k];
+              if (id < 0 || id >= w.num_particles())
+                throw py::index_error("set_velocities: no particle " + std::to_string(id));
+              const double spin = spins ? spins->at(k) : old_spins[id];
+              w.set_velocity(id, Vec2{v(k, 0), v(k, 1)}, spin);
+            }
+          },
+          py::arg("velocities"), py::arg("spins") = py::none(), py::arg("ids") = py::none(),
+          "Sets velocities [m/s] ((m, 2), for `ids` or every particle in id order) and spins "
+          "[rad/s] ((m,); None: unchanged) from the next step on. A component fixed by the "
+          "particle's group keeps its prescribed value; a particle that does not rotate keeps "
+          "spin 0.")
+      .def_property_readonly(
+          "group_names",
+          [](PyWorld& pw) {
+            std::vector<std::string> names;
+            for (const Group& g : pw.w().groups()) names.push_back(g.name);
+            return names;
+          },
+          "Names of the groups; World.groups holds each particle's index into this list")
+      .def(
+          "set_group_motion",
+          [](PyWorld& pw, const std::string& name, std::optional<std::vector<double>> velocity,
+             std::optional<double> spin, std::optional<std::vector<bool>> fix) {
+            World& w = pw.w();
+            const int g = w.find_group(name);
+            if (g < 0) throw py::value_error("set_group_motion: no group '" + name + "'");
+            Group& group = w.groups()[g];
+            if (velocity) {
+              if (velocity->size() != 2) throw py::value_error("set_group_motion: velocity is (vx, vy)");
+              group.velocity = Vec2{(*velocity)[0], (*velocity)[1]};
+            }
+            if (spin) group.spin = *spin;
+            if (fix) {
+              if (fix->size() != 3) throw py::value_error("set_group_motion: fix is (x, y, spin)");
+              const uint8_t f = static_cast<uint8_t>(((*fix)[0] ? kFixX : 0) | ((*fix)[1] ? kFixY : 0) |
+                                                     ((*fix)[2] ? kFixSpin : 0));
+              w.set_group_fix(g, f);
+            }
+          },
+          py::arg("group"), py::arg("velocity") = py::none(), py::arg("spin") = py::none(),
+          py::arg("fix") = py::none(),
+          "Changes a group's prescribed motion from the next step on: velocity (vx, vy) [m/s] "
+          "and spin [rad/s] of its fixed components, and which components are fixed, "
+          "fix = (x, y, spin) as bools.");
 }
 
 }  // namespace demcal::python

@@ -94,3 +94,44 @@ def test_a_bad_scene_names_file_and_key(source, tmp_path):
         demcal.load_scene(bad)
     assert err.value.file.endswith("bad.toml")
     assert err.value.key == "simulation.stepz"
+
+
+def test_velocities_set_between_steps_are_integrated(source):
+    world = demcal.load_scene(source / "data/scenes/two_discs.toml").world()
+    world.step(10)
+    # Apart, away from each other: no contact, no gravity, so each disc moves at the velocity
+    # set, x += v dt at every step.
+    v = np.array([[-0.1, 0.02], [0.1, -0.03]])
+    world.set_velocities(v)
+    x = world.positions.copy()
+    n = 200
+    assert world.step(n)
+    for _ in range(n):
+        x = x + v * world.dt
+    assert np.array_equal(world.positions, x)
+    assert np.array_equal(world.velocities, v)
+    with pytest.raises(ValueError, match="shape"):
+        world.set_velocities(np.zeros((3, 2)))
+    with pytest.raises(IndexError, match="no particle 7"):
+        world.set_velocities(np.zeros((1, 2)), ids=[7])
+
+
+def test_group_motion_changes_between_steps(source):
+    world = demcal.load_scene(source / "data/scenes/bonded_beam.toml").world()
+    clamp = world.group_names.index("clamp")
+    ids = np.flatnonzero(world.groups == clamp)
+    assert len(ids) > 0
+    world.step(10)
+    # A velocity set on a fixed component is ignored: the group prescribes it.
+    world.set_velocities(np.full((len(ids), 2), 5.0), ids=list(ids))
+    world.step(1)
+    assert np.all(world.velocities[ids] == 0.0)
+    # The group's prescribed velocity: its discs move with it.
+    world.set_group_motion("clamp", velocity=(0.0, 0.01))
+    x = world.positions[ids].copy()
+    world.step(100)
+    for _ in range(100):
+        x = x + np.array([0.0, 0.01]) * world.dt
+    assert np.array_equal(world.positions[ids], x)
+    with pytest.raises(ValueError, match="no group 'clampp'"):
+        world.set_group_motion("clampp", velocity=(0.0, 0.0))
