@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "experiments/scene/scene_config.h"
@@ -88,18 +89,29 @@ void register_scene(py::module_& m) {
             o.steps = steps;
             o.resume = resume;
             o.quiet = quiet;
+            // Ctrl-C: the run asks every 100 steps; Python's handler runs here (the calling
+            // thread, with the GIL), and its exception is kept until the run has stopped.
+            std::optional<py::error_already_set> raised;
+            o.interrupt = [&raised] {
+              py::gil_scoped_acquire acquire;
+              if (PyErr_CheckSignals() == 0) return false;
+              raised.emplace();  // fetches the pending exception
+              return true;
+            };
             scene::RunSummary summary;
             {
               py::gil_scoped_release release;
               summary = scene::run_scene(s, o);
             }
+            if (raised) throw std::move(*raised);
             return json_to_python(summary.ToJson());
           },
           py::arg("out") = py::none(), py::arg("threads") = -1, py::arg("steps") = -1,
           py::arg("resume") = false, py::arg("quiet") = true,
           "Runs the scene as `demcal run` does (same outputs in `out`, default the scene's "
           "output.dir) and returns summary.json as a dict. threads -1: the scene's; steps -1: "
-          "the scene's.")
+          "the scene's. Ctrl-C stops it within 100 steps with checkpoint.bin at that step and "
+          "raises KeyboardInterrupt; run(resume=True) continues it bitwise.")
       .def(
           "world",
           [](const scene::SceneDescription& s, int threads) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace demcal::scene {
@@ -24,6 +25,12 @@ struct RunOptions {
   /// Minimum seconds between two progress lines (a terminal gets \r updates at this rate;
   /// anything else a plain line every 10 x this).
   double progress_interval_s = 1.0;
+  /// Asked every interrupt_every steps (when set): true stops the run at that whole step with
+  /// termination "interrupted", after writing checkpoint.bin there (and summary.json), so that
+  /// a resume continues it bitwise as if it had never stopped. The rows and snapshots of the
+  /// output intervals are written as usual, none at the stop. E.g. Ctrl-C from Python.
+  std::function<bool()> interrupt;
+  int64_t interrupt_every = 100;  ///< [steps], > 0
 
   bool IsValid(std::string* error) const;
 };

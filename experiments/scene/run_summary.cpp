@@ -11,6 +11,7 @@ const char* to_string(RunTermination t) {
     case RunTermination::kCompleted: return "completed";
     case RunTermination::kUnstable: return "unstable";
     case RunTermination::kParticleLost: return "particle_lost";
+    case RunTermination::kInterrupted: return "interrupted";
   }
   return "?";
 }
@@ -65,7 +66,7 @@ nlohmann::ordered_json RunSummary::ToJson() const {
   j["termination"] = to_string(termination);
   j["message"] = message;
   j["stop_reason"] = stop_reason;
-  if (!ok()) {
+  if (!ok() && termination != RunTermination::kInterrupted) {
     j["failed_step"] = failed_step;
     j["failed_particle"] = failed_particle;
     j["failed_position_m"] = {number(failed_position.x), number(failed_position.y)};

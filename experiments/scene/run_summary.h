@@ -18,6 +18,7 @@ enum class RunTermination {
   kCompleted,     ///< a stop condition was reached
   kUnstable,      ///< World reported an unstable step (non-finite state, too large a step, energy growth)
   kParticleLost,  ///< a particle left the domain with lost_particles = "stop"
+  kInterrupted,   ///< RunOptions::interrupt asked to stop; checkpoint.bin holds that step (--resume)
 };
 const char* to_string(RunTermination t);
 

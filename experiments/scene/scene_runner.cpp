@@ -198,6 +198,16 @@ RunSummary SceneRunner::Run() {
     }
     progress.update(s, particle_steps);
     if (last) break;
+    if (options_.interrupt && s % options_.interrupt_every == 0 && options_.interrupt()) {
+      summary.termination = RunTermination::kInterrupted;
+      summary.stop_reason.clear();
+      summary.message = "interrupted at step " + std::to_string(s) +
+                        "; checkpoint.bin holds it (resume to continue)";
+      ScopedTimer t(output_time);
+      write_checkpoint(dir / "checkpoint.bin", world, fingerprint);
+      last_checkpoint = s;
+      break;
+    }
   }
   const double loop_time = seconds_since(t_loop);
   progress.finish();

@@ -2,6 +2,7 @@
 same bits."""
 import csv
 import filecmp
+import json
 
 import numpy as np
 import pytest
@@ -135,3 +136,26 @@ def test_group_motion_changes_between_steps(source):
     assert np.array_equal(world.positions[ids], x)
     with pytest.raises(ValueError, match="no group 'clampp'"):
         world.set_group_motion("clampp", velocity=(0.0, 0.0))
+
+
+def test_ctrl_c_stops_a_run_that_resumes_bitwise(source, tmp_path, demcal_command):
+    import os
+    import signal
+    import threading
+    scene_file = source / "data/bench/compress.toml"
+    steps = 3000
+    demcal_command("run", scene_file, "--out", tmp_path / "cli", "--steps", steps, "--threads", "1",
+                   "--quiet")
+    scene = demcal.load_scene(scene_file)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scene.run(out=tmp_path / "py", steps=steps, threads=1)
+    timer.cancel()
+    stopped = json.loads((tmp_path / "py" / "summary.json").read_text())
+    assert stopped["termination"] == "interrupted"
+    assert 0 < stopped["steps"] < steps and stopped["steps"] % 100 == 0
+    summary = scene.run(out=tmp_path / "py", steps=steps, threads=1, resume=True)
+    assert summary["termination"] == "completed" and summary["start_step"] == stopped["steps"]
+    for name in ["timeseries.csv", "checkpoint.bin", f"particles_{steps:010d}.csv"]:
+        assert filecmp.cmp(tmp_path / "cli" / name, tmp_path / "py" / name, shallow=False), name
