@@ -1,18 +1,10 @@
 #include "analyze_command.h"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "exit_codes.h"
 #include "figure_script.h"
-#include "experiments/analysis/analysis_report.h"
-#include "experiments/analysis/strain_analysis.h"
-#include "experiments/analysis/wedge_comparison.h"
-#include "experiments/analysis/run_outputs.h"
-#include "experiments/analysis/run_analysis_settings.h"
-#include "experiments/scene/output_files.h"
-#include "experiments/scene/config_error.h"
 
 namespace demcal::cli {
 
@@ -31,14 +23,6 @@ bool draw_figures(const std::filesystem::path& dir, const std::string& paper, st
 /// Draws the strain maps into `dir` (plot_strain.py); false (and why on `err`) when it could not.
 bool draw_strain_figures(const std::filesystem::path& dir, std::ostream& err) {
   return run_figure_script("reports/shortening/plot_strain.py", {dir.string(), "--quiet"}, err);
-}
-
-std::filesystem::path default_out(const std::string& snapshot_dir) {
-  std::filesystem::path p = std::filesystem::path(snapshot_dir).lexically_normal();
-  std::string name = p.filename().string();
-  if (name.empty()) name = p.parent_path().filename().string();
-  if (name.empty() || name == "." || name == "..") name = "snapshots";
-  return std::filesystem::path("out") / ("analyze_" + name);
 }
 
 }  // namespace
@@ -91,87 +75,19 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeArguments& a) {
 }
 
 int run_analyze_command(const AnalyzeArguments& a, std::ostream& out, std::ostream& err) {
-  analysis::ShorteningAnalysisOptions o;
-  const auto format = analysis::snapshot_format_from_string(a.format);
-  if (!format) {
-    err << "demcal analyze: invalid input: --format must be auto, paper_km or csv (got "
-        << a.format << ")\n";
-    return kExitInvalidInput;
+  const AnalyzeOutcome res = analyze_snapshots(a);
+  if (res.failed_early) {
+    err << "demcal analyze: " << res.error << "\n";
+    return res.code;
   }
-  o.series.format = *format;
-  o.wedge.trim_count = a.slope_trim == "points" ? analysis::SlopeTrimCount::kPoints
-                                                : analysis::SlopeTrimCount::kIntervals;
-  // Snapshots of a `demcal shortening` run: its run.json (one folder up) gives the shortening
-  // per step (e.g. a faster wall); the paper's 0.1 m otherwise.
-  std::filesystem::path snapshots = std::filesystem::path(a.snapshot_dir).lexically_normal();
-  if (snapshots.filename().empty()) snapshots = snapshots.parent_path();  // a trailing '/'
-  const std::filesystem::path run_dir = snapshots.parent_path();
-  analysis::RunAnalysisSettings settings;
-  try {
-    settings = analysis::read_run_analysis_settings(run_dir);
-    if (settings.found) analysis::apply_settings(settings, o);
-  } catch (const scene::ConfigError& e) {
-    err << "demcal analyze: invalid input: " << e.what() << "\n";
-    return kExitInvalidInput;
-  }
-  if (!a.origin.empty()) {
-    if (a.origin.size() != 2 || !std::isfinite(a.origin[0]) || !std::isfinite(a.origin[1])) {
-      err << "demcal analyze: invalid input: --origin takes two finite numbers X,Y [m]\n";
-      return kExitInvalidInput;
-    }
-    o.origin = Vec2{a.origin[0], a.origin[1]};
-  }
-  if (!a.paper.empty() && !std::filesystem::is_regular_file(std::filesystem::path(a.paper) / "wedge.csv")) {
-    err << "demcal analyze: invalid input: --paper " << a.paper << " holds no wedge.csv\n";
-    return kExitInvalidInput;
-  }
-
-  analysis::StrainAnalysisOptions strain_options;
-  if (settings.length_scale() != 1.0) analysis::scale_lengths(strain_options, settings.length_scale());
-  strain_options.length_unit = o.length_unit;
-  if (a.strain_cell) strain_options.grid.cell_size = *a.strain_cell;
-  if (a.fit_radius) strain_options.grid.fit_radius = *a.fit_radius;
-  strain_options.active_faults.threshold = a.fault_threshold;
-  strain_options.drawn_faults.threshold = a.drawn_threshold;
-  if (std::string error; !a.no_fields && !strain_options.IsValid(&error)) {
-    err << "demcal analyze: invalid input: " << error << "\n";
-    return kExitInvalidInput;
-  }
-
-  // With fields the series is read once and kept (both analyses need it); without, the wedge
-  // analysis reads one snapshot at a time.
-  analysis::SnapshotSeries series;
-  analysis::ShorteningAnalysis r;
-  if (a.no_fields) {
-    r = analysis::analyze_snapshot_folder(a.snapshot_dir, o);
-  } else {
-    series = analysis::read_snapshot_series(a.snapshot_dir, o.series);
-    r = analysis::analyze_series(series, o);
-  }
-  if (!r.ok()) {
-    err << "demcal analyze: invalid input: " << r.message << "\n";
-    return kExitInvalidInput;
-  }
-  const std::filesystem::path dir = 
-      a.out.empty() ? default_out(a.snapshot_dir) : std::filesystem::path(a.out);
-  analysis::StrainAnalysis strain;
-  const bool fields = !a.no_fields && series.snapshots.size() >= 2;
-  if (fields) {
-    strain = analysis::analyze_strain(series, r.rows, o, strain_options);
-    series = {};  // the particles are no longer needed
-  }
-  try {
-    analysis::write_analysis_outputs(r, o, dir);
-    if (fields && strain.ok()) analysis::write_strain_outputs(strain, strain_options, dir);
-  } catch (const std::exception& e) {
-    err << "demcal analyze: error: " << e.what() << "\n";
-    return kExitError;
-  }
-
+  const analysis::ShorteningAnalysis& r = res.wedges;
+  const analysis::StrainAnalysis& strain = res.strain;
+  const bool fields = res.fields;
+  const std::filesystem::path& dir = res.dir;
   if (a.quiet) {
     char line[256];
     const analysis::SnapshotWedge& last = r.rows.back();
-    const bool metres = o.length_unit == "m";
+    const bool metres = res.options.length_unit == "m";
     if (last.wedge.ok() && metres)
       std::snprintf(line, sizeof line,
                     "%zu snapshots, %d wedges; last (%s): height %.4f m, width %.4f m, slope "
@@ -191,7 +107,7 @@ int run_analyze_command(const AnalyzeArguments& a, std::ostream& out, std::ostre
   } else {
     out << "wedge geometry of " << r.rows.size() << " snapshots in " << a.snapshot_dir << " ("
         << analysis::to_string(r.format) << ")\n";
-    out << analysis::wedge_table(r, o.length_unit);
+    out << analysis::wedge_table(r, res.options.length_unit);
   }
   if (fields && strain.ok()) {
     if (a.quiet) {
@@ -211,29 +127,22 @@ int run_analyze_command(const AnalyzeArguments& a, std::ostream& out, std::ostre
   for (const std::string& w : strain.warnings) err << "demcal analyze: warning: " << w << "\n";
   if (!a.no_fields && !fields)
     err << "demcal analyze: warning: no strain fields: the series has fewer than two snapshots\n";
-  // A demcal run folder (run.json beside the snapshots): stresses, overburden, bond breaks.
   bool run_fields = false;
-  if (!a.no_fields && std::filesystem::exists(run_dir / "run.json")) {
-    analysis::RunOutputOptions ro;
-    if (settings.length_scale() != 1.0)
-      analysis::scale_lengths(ro, settings.length_scale(), settings.output_every);
-    const analysis::FieldReport fr = analysis::analyze_run_outputs(run_dir, dir, ro);
+  if (res.run_fields) {
+    const analysis::FieldReport& fr = res.field_report;
     out << fr.BriefReport();
     for (const std::string& e : fr.errors) err << "demcal analyze: error: " << e << "\n";
-    try {
-      scene::write_file_atomically(dir / "run_fields.json", fr.summary.dump(2) + "\n");
-    } catch (const std::exception& e) {
-      err << "demcal analyze: error: " << e.what() << "\n";
-      return kExitError;
+    if (res.code != kExitOk) {
+      if (!res.error.empty()) err << "demcal analyze: " << res.error << "\n";
+      return res.code;
     }
-    if (fr.status == analysis::FieldReport::Status::kInvalidInput) return kExitInvalidInput;
     run_fields = fr.ok();
   }
   if (!a.no_figures) draw_figures(dir, a.paper, err);
   if (!a.no_figures && fields && strain.ok()) draw_strain_figures(dir, err);
   if (!a.no_figures && run_fields) {
     run_figure_script("reports/shortening/plot_stress.py", {dir.string()}, err);
-    run_figure_script("reports/shortening/plot_bonds.py", {dir.string(), "--run", run_dir.string()}, err);
+    run_figure_script("reports/shortening/plot_bonds.py", {dir.string(), "--run", res.run_dir.string()}, err);
   }
   if (!a.quiet) out << "outputs in " << dir.string() << "\n";
   return kExitOk;

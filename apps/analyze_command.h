@@ -32,30 +32,13 @@
 #pragma once
 
 #include <ostream>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
-namespace demcal::cli {
+#include "analyze_options.h"
 
-struct AnalyzeArguments {
-  std::string snapshot_dir;
-  std::string out;               ///< empty = out/analyze_<name of snapshot_dir>
-  std::string format = "auto";   ///< auto, paper_km or csv (snapshot_series.h)
-  std::vector<double> origin;    ///< [m] x,y subtracted from every centre; empty = 0,0
-  std::string paper;             ///< a folder with a wedge.csv to overlay on wedge.png
-  bool no_figures = false;
-  bool no_fields = false;           ///< skip the strain fields and faults
-  /// [m] strain grid cell and neighbourhood radius; unset = 200 and 250 m, times the run's
-  /// length scale (run_analysis_settings.h)
-  std::optional<double> strain_cell, fit_radius;
-  double fault_threshold = 0.2;     ///< [-] incremental |distortional strain| of an active fault
-  double drawn_threshold = 0.4;     ///< [-] cumulative |distortional strain| of a drawn fault
-  std::string slope_trim = "intervals";  ///< wedge slope trim count: intervals (the script) or points
-  bool quiet = false;
-};
+namespace demcal::cli {
 
 /// Registers `analyze` on the app; the arguments land in `args`.
 CLI::App* add_analyze_command(CLI::App& app, AnalyzeArguments& args);

@@ -11,11 +11,6 @@
 #include <vector>
 
 #include "exit_codes.h"
-#include "experiments/lab/brazilian_test.h"
-#include "experiments/lab/lab_test.h"
-#include "experiments/lab/laboratory_defaults.h"
-#include "experiments/lab/repose_test.h"
-#include "experiments/lab/ucs_test.h"
 #include "experiments/material/material_file.h"
 #include "experiments/scene/config_error.h"
 #include "figure_script.h"
@@ -25,7 +20,6 @@ namespace demcal::cli {
 using lab::BrazilianOptions;
 using lab::LabResult;
 using lab::LabSeedsResult;
-using lab::LabSummaryFile;
 using lab::LabTestFunction;
 using lab::Property;
 using lab::PropertySpread;
@@ -93,17 +87,6 @@ void add_common_options(CLI::App* cmd, LabArguments& a) {
               "output error.\n");
 }
 
-void apply_common(const LabArguments& a, biaxial::SpecimenOptions& specimen, lab::SeatingOptions& seating,
-                  double& dt, int& dt_retries, double& wall_friction, double& stop_fraction, int& threads) {
-  if (!std::isnan(a.seating_mpa)) seating.stress = a.seating_mpa * 1e6;
-  if (!std::isnan(a.compaction_mpa)) specimen.compaction_stress = a.compaction_mpa * 1e6;
-  if (!std::isnan(a.dt)) dt = a.dt;
-  dt_retries = a.dt_retries;
-  if (!std::isnan(a.wall_friction)) wall_friction = a.wall_friction;
-  if (!std::isnan(a.stop_fraction)) stop_fraction = a.stop_fraction;
-  threads = a.threads;
-}
-
 std::optional<material::DemMaterial> read_material(const std::string& file, std::ostream& err) {
   try {
     return material::read_material_file(file);
@@ -111,12 +94,6 @@ std::optional<material::DemMaterial> read_material(const std::string& file, std:
     err << "error: " << e.what() << "\n";
     return std::nullopt;
   }
-}
-
-std::vector<uint64_t> seed_list(const LabArguments& a) {
-  std::vector<uint64_t> seeds;
-  for (int k = 0; k < a.seeds; ++k) seeds.push_back(a.seed + static_cast<uint64_t>(k));
-  return seeds;
 }
 
 // Runs the seeds, writes the outputs and the figures, prints; returns the exit code.
@@ -127,8 +104,7 @@ int run_and_report(const std::string& test, const LabTestFunction& function,
                    std::ostream& err, const std::function<void(LabSeedsResult&)>& amend = {}) {
   const std::filesystem::path dir = a.out.empty() ? "out/" + test + "_" + material.name : a.out;
   try {
-    std::filesystem::create_directories(dir);
-    material::write_material_file(material, dir / "material.toml", "Material of this run, as read from " + a.material);
+    prepare_lab_folder(dir, material, a.material);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitError;
@@ -142,7 +118,7 @@ int run_and_report(const std::string& test, const LabTestFunction& function,
                     r.message.empty() ? "" : ": ", r.message.c_str());
       out << line << std::flush;
     };
-  LabSeedsResult r = lab::run_lab_seeds(test, function, material, seed_list(a), a.threads, a.jobs, progress);
+  LabSeedsResult r = lab::run_lab_seeds(test, function, material, lab_seed_list(a), a.threads, a.jobs, progress);
   r.options = options;
   if (amend) amend(r);
   try {
@@ -200,14 +176,7 @@ CLI::App* add_brazilian_command(CLI::App& app, BrazilianArguments& a) {
 int run_ucs_command(const UcsArguments& a, std::ostream& out, std::ostream& err) {
   const std::optional<material::DemMaterial> material = read_material(a.material, err);
   if (!material) return kExitInvalidInput;
-  UcsOptions o;
-  lab::apply_laboratory_defaults(*material, o);  // the material's [laboratory]; options override
-  apply_common(a, o.specimen, o.seating, o.dt, o.dt_retries, o.wall_friction, o.post_peak_stop_fraction, o.threads);
-  o.specimen.threads = a.threads;
-  if (!std::isnan(a.strain_rate)) o.strain_rate = a.strain_rate;
-  if (!std::isnan(a.width)) o.specimen.width = a.width;
-  if (!std::isnan(a.height)) o.specimen.height = a.height;
-  if (!std::isnan(a.max_strain)) o.max_axial_strain = a.max_strain;
+  const UcsOptions o = ucs_options(a, *material);
   std::string problem;
   if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";
@@ -220,11 +189,7 @@ int run_ucs_command(const UcsArguments& a, std::ostream& out, std::ostream& err)
 int run_brazilian_command(const BrazilianArguments& a, std::ostream& out, std::ostream& err) {
   const std::optional<material::DemMaterial> material = read_material(a.material, err);
   if (!material) return kExitInvalidInput;
-  BrazilianOptions o;
-  lab::apply_laboratory_defaults(*material, o);
-  apply_common(a, o.specimen, o.seating, o.dt, o.dt_retries, o.wall_friction, o.post_peak_stop_fraction, o.threads);
-  if (!std::isnan(a.loading_rate)) o.loading_rate = a.loading_rate;
-  if (!std::isnan(a.diameter)) o.diameter = a.diameter;
+  const BrazilianOptions o = brazilian_options(a, *material);
   std::string problem;
   if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";
@@ -234,19 +199,7 @@ int run_brazilian_command(const BrazilianArguments& a, std::ostream& out, std::o
   std::optional<PropertySpread> ucs;
   if (!a.ucs_summary.empty()) {
     try {
-      const LabSummaryFile s = lab::read_lab_summary(a.ucs_summary);
-      if (s.test != "ucs") throw std::runtime_error("a summary of the '" + s.test + "' test, not of 'ucs'");
-      const auto it = s.summary.find("ucs");
-      if (it == s.summary.end() || it->second.count == 0 || !std::isfinite(it->second.mean))
-        throw std::runtime_error("no measured 'ucs' in its summary (status " + s.status + ")");
-      const std::filesystem::path beside = std::filesystem::path(a.ucs_summary).parent_path() / "material.toml";
-      if (std::filesystem::exists(beside)) {
-        if (!(material::read_material_file(beside) == *material))
-          throw std::runtime_error("its material (" + beside.string() + ") differs from " + a.material);
-      } else if (s.material != material->name) {
-        throw std::runtime_error("material '" + s.material + "', this run is of '" + material->name + "'");
-      }
-      ucs = it->second;
+      ucs = read_ucs_for_ratio(a.ucs_summary, *material, a.material);
     } catch (const std::exception& e) {
       err << "error: --ucs " << a.ucs_summary << ": " << e.what() << "\n";
       return kExitInvalidInput;
@@ -254,12 +207,7 @@ int run_brazilian_command(const BrazilianArguments& a, std::ostream& out, std::o
   }
   double ratio = std::nan("");
   auto amend = [&](LabSeedsResult& r) {
-    if (!ucs) return;
-    const auto t = r.summary.find("tensile_strength");
-    if (t == r.summary.end()) return;
-    PropertySpread q = lab::ratio_spread(*ucs, t->second, "mean ucs of " + a.ucs_summary + " / mean tensile_strength");
-    ratio = q.mean;
-    r.summary["ucs_to_tensile_ratio"] = q;
+    if (ucs) ratio = add_ucs_ratio(r, *ucs, a.ucs_summary);
   };
   const int code = run_and_report("brazilian", lab::brazilian_test(o), lab::describe(o), *material, a,
                                   {"tensile_strength", "peak_force", "central_break_fraction"}, out, err, amend);
@@ -313,20 +261,7 @@ CLI::App* add_repose_command(CLI::App& app, ReposeArguments& a) {
 int run_repose_command(const ReposeArguments& a, std::ostream& out, std::ostream& err) {
   const std::optional<material::DemMaterial> material = read_material(a.material, err);
   if (!material) return kExitInvalidInput;
-  ReposeOptions o;
-  o.threads = a.threads;
-  if (!std::isnan(a.friction)) o.friction = a.friction;
-  if (!std::isnan(a.base_friction)) o.base_friction = a.base_friction;
-  if (!std::isnan(a.width)) o.width = a.width;
-  if (!std::isnan(a.height)) o.height = a.height;
-  if (!std::isnan(a.base_length)) o.base_length = a.base_length;
-  if (!std::isnan(a.gravity)) o.gravity = a.gravity;
-  if (!std::isnan(a.compaction_pa)) o.compaction_stress = a.compaction_pa;
-  if (!std::isnan(a.dt)) o.dt = a.dt;
-  if (!std::isnan(a.max_time)) o.max_collapse_time = a.max_time;
-  if (!std::isnan(a.dt_safety)) o.dt_safety = a.dt_safety;
-  if (!std::isnan(a.rest_energy_ratio)) o.rest_energy_ratio = a.rest_energy_ratio;
-  if (!std::isnan(a.rest_window)) o.rest_window = a.rest_window;
+  const ReposeOptions o = repose_options(a);
   std::string problem;
   if (!o.IsValid(&problem)) {
     err << "error: " << problem << "\n";

@@ -25,61 +25,14 @@
 // (unstable, no peak or not at rest, specimen failed), 1 an output that cannot be written.
 #pragma once
 
-#include <cmath>
-#include <cstdint>
 #include <ostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "lab_options.h"
+
 namespace demcal::cli {
-
-/// What every lab command takes (repose: not the platen options compaction_mpa, wall_friction,
-/// stop_fraction). NaN: the test's default.
-struct LabArguments {
-  std::string material;
-  std::string out;                       ///< empty = out/<test>_<material name>
-  uint64_t seed = 1;                     ///< first specimen seed
-  int seeds = 1;                         ///< number of seeds (seed, seed + 1, ...)
-  int threads = 1;                       ///< OpenMP threads per seed
-  int jobs = 0;                          ///< seeds at the same time; 0 = cores / threads
-  double compaction_mpa = std::nan("");  ///< specimen compaction stress [MPa]
-  double dt = std::nan("");              ///< time step [s]
-  double wall_friction = std::nan("");   ///< platen friction [-]
-  int dt_retries = 2;                    ///< reruns at the time-step guard (UcsOptions::dt_retries)
-  double stop_fraction = std::nan("");   ///< post-peak stop fraction [-]
-  double seating_mpa = std::nan("");     ///< seating stress of the relaxation [MPa]
-  bool quiet = false;
-  bool no_figures = false;
-};
-
-struct UcsArguments : LabArguments {
-  double strain_rate = std::nan("");  ///< [1/s]
-  double width = std::nan("");        ///< [m]
-  double height = std::nan("");       ///< [m]
-  double max_strain = std::nan("");   ///< [-]
-};
-
-struct BrazilianArguments : LabArguments {
-  double loading_rate = std::nan("");  ///< [1/s]
-  double diameter = std::nan("");      ///< [m]
-  std::string ucs_summary;             ///< --ucs PATH/summary.json (optional)
-};
-
-/// `demcal repose`: the family's seed, output and --dt options, no platen options.
-struct ReposeArguments : LabArguments {
-  double friction = std::nan("");       ///< particle friction [-]
-  double base_friction = std::nan("");  ///< [-]
-  double width = std::nan("");          ///< block width W0 [m]
-  double height = std::nan("");         ///< block height H0 [m]
-  double base_length = std::nan("");    ///< [m]
-  double gravity = std::nan("");        ///< [m/s^2]
-  double compaction_pa = std::nan("");  ///< block compaction stress [Pa]
-  double max_time = std::nan("");       ///< collapse time limit [s]
-  double dt_safety = std::nan("");      ///< dt / critical time step [-] (when --dt is not given)
-  double rest_energy_ratio = std::nan("");  ///< K / (M g d) of a heap at rest [-]
-  double rest_window = std::nan("");    ///< time the heap must stay at rest [s]
-};
 
 CLI::App* add_ucs_command(CLI::App& app, UcsArguments& args);
 CLI::App* add_brazilian_command(CLI::App& app, BrazilianArguments& args);

@@ -17,7 +17,8 @@ set_tests_properties(unit slow PROPERTIES ENVIRONMENT "DEMCAL_SHARED_DIR=${DEMCA
 
 # tests/test_lab_repose.cpp runs the `demcal repose` command in-process (its parser and runner,
 # apps/lab_command.h): the command's sources are compiled into the tests as well.
-target_sources(demcal_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/lab_command.cpp ${CMAKE_SOURCE_DIR}/apps/figure_script.cpp)
+target_sources(demcal_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/lab_command.cpp ${CMAKE_SOURCE_DIR}/apps/lab_options.cpp
+               ${CMAKE_SOURCE_DIR}/apps/figure_script.cpp)
 target_link_libraries(demcal_tests PRIVATE CLI11::CLI11)
 
 # The Python module's tests (tests/python, pytest): each binding against the command's output

@@ -217,6 +217,7 @@ FieldReport analyze_run_outputs(const fs::path& run_dir, const fs::path& out_dir
           continue;
         }
         report.written.push_back(out);
+        report.stress_fields.push_back({f.file.filename().string(), f.step, field});
         nlohmann::ordered_json fj;
         fj["file"] = f.file.filename().string();
         fj["step"] = f.step;
@@ -302,6 +303,7 @@ FieldReport analyze_run_outputs(const fs::path& run_dir, const fs::path& out_dir
       if (!write_monitoring_breaks_csv(counts, b, &error)) fail(error);
       else report.written.push_back(b);
       breaks_json = counts.to_json();
+      report.break_counts = counts;
       breaks_json["file"] = breaks_file.filename().string();
       breaks_json["total_shortening_km"] = bo.total_shortening_m / 1000.0;
     }

@@ -66,6 +66,15 @@ struct FieldReport {
   std::vector<std::string> notes;   ///< skipped parts and remarks
   std::vector<std::filesystem::path> written;
   nlohmann::ordered_json summary;   ///< {"run_dir", "run", "stress", "bond_breaks", "notes"}
+  /// The grids written to stress/, by step (for callers that want them in memory: the
+  /// Python module's demcal.analyze).
+  struct StepStress {
+    std::string file;  ///< stress_<step>.csv
+    int64_t step = 0;
+    StressField field;
+  };
+  std::vector<StepStress> stress_fields;
+  std::optional<BondBreakCounts> break_counts;  ///< what bond_breaks.csv holds
   bool ok() const { return status == Status::kOk; }
   /// One line per error and note, e.g. for the command's log.
   std::string BriefReport() const;

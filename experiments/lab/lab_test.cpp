@@ -260,12 +260,7 @@ ojson options_json(const std::map<std::string, Property>& options) {
   return o;
 }
 
-void write_lab_outputs(const LabSeedsResult& r, const std::string& material_file,
-                       const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir / "curves", ec);
-  if (ec) throw std::runtime_error("cannot create " + (dir / "curves").string() + ": " + ec.message());
-
+ojson lab_summary_json(const LabSeedsResult& r, const std::string& material_file) {
   ojson j{{"version", DEMCAL_VERSION},
           {"test", r.test},
           {"material", r.material},
@@ -295,26 +290,33 @@ void write_lab_outputs(const LabSeedsResult& r, const std::string& material_file
                 {"particle_steps_per_second", json_number(s.particle_steps_per_second)},
                 {"properties", props},
                 {"run", run}};
-    const std::vector<std::string> comments = {table_comment_line(r, s)};
-    if (!s.curve.rows.empty()) {
-      const std::string path = lab_curve_path(r.test, s.seed);
-      scene::write_file_atomically(dir / path, curve_csv(s.curve, comments));
-      entry["curve"] = path;
-    } else {
+    if (!s.curve.rows.empty())
+      entry["curve"] = lab_curve_path(r.test, s.seed);
+    else
       entry["curve"] = nullptr;
-    }
     ojson tables = ojson::object();
-    for (const auto& [name, t] : s.tables) {
-      const std::string path = lab_curve_path(r.test, s.seed, name);
-      scene::write_file_atomically(dir / path, curve_csv(t, comments));
-      tables[name] = path;
-    }
+    for (const auto& [name, t] : s.tables) tables[name] = lab_curve_path(r.test, s.seed, name);
     entry["tables"] = tables;
     seeds.push_back(entry);
   }
   j["seeds"] = seeds;
   j["timing"] = ojson{{"wall_time_s", r.wall_time_s}, {"threads", r.threads}, {"jobs", r.jobs}};
-  scene::write_file_atomically(dir / "summary.json", j.dump(2) + "\n");
+  return j;
+}
+
+void write_lab_outputs(const LabSeedsResult& r, const std::string& material_file,
+                       const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir / "curves", ec);
+  if (ec) throw std::runtime_error("cannot create " + (dir / "curves").string() + ": " + ec.message());
+  for (const LabResult& s : r.seeds) {
+    const std::vector<std::string> comments = {table_comment_line(r, s)};
+    if (!s.curve.rows.empty())
+      scene::write_file_atomically(dir / lab_curve_path(r.test, s.seed), curve_csv(s.curve, comments));
+    for (const auto& [name, t] : s.tables)
+      scene::write_file_atomically(dir / lab_curve_path(r.test, s.seed, name), curve_csv(t, comments));
+  }
+  scene::write_file_atomically(dir / "summary.json", lab_summary_json(r, material_file).dump(2) + "\n");
 }
 
 std::string lab_table(const LabSeedsResult& r) {

@@ -192,6 +192,10 @@ std::string lab_curve_path(const std::string& test, uint64_t seed, const std::st
 /// description}}, a non-finite value as null.
 nlohmann::ordered_json options_json(const std::map<std::string, Property>& options);
 
+/// What summary.json holds (the keys: docs/lab-tests.md), with the curve and table paths
+/// relative to the output folder.
+nlohmann::ordered_json lab_summary_json(const LabSeedsResult& result, const std::string& material_file);
+
 /// Writes DIR/summary.json (test, status, per-seed properties and status, summary with units,
 /// timings) atomically: to a temporary file first, renamed into place, so a crash never
 /// leaves a half-written summary. Also DIR/curves/<test>_seed<N>.csv and the seeds' tables.
