@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include "demcal_version.h"
 #include "experiments/material/material_file.h"
@@ -76,7 +77,9 @@ nlohmann::ordered_json ShorteningSummary::ToJson() const {
   using scene::json_number;
   nlohmann::ordered_json j;
   j["version"] = DEMCAL_VERSION;
-  j["termination"] = ok() ? "completed" : "unstable";
+  j["termination"] = ok() ? "completed"
+                     : termination == Termination::kInterrupted ? "interrupted"
+                                                                : "unstable";
   j["message"] = message;
   j["output_dir"] = output_dir.string();
   j["initial_model"] = initial_model;
@@ -124,7 +127,8 @@ std::string ShorteningSummary::BriefReport() const {
                 "(%lld tension, %lld shear)\n"
                 "  stepping %.1f s (%.3g particle-steps/s), outputs %.1f s, settling %.1f s, "
                 "wall %.1f s\n",
-                ok() ? "completed" : "UNSTABLE", length_text(shortening_m, length_unit).c_str(),
+                ok() ? "completed" : termination == Termination::kInterrupted ? "interrupted" : "UNSTABLE",
+                length_text(shortening_m, length_unit).c_str(),
                 length_text(total_shortening_m, length_unit).c_str(), static_cast<long long>(start_step),
                 static_cast<long long>(steps), dt_s, threads,
                 static_cast<long long>(rock_particles), static_cast<long long>(rock_active),
@@ -148,6 +152,8 @@ std::string ShorteningSummary::BriefReport() const {
 }
 
 ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOptions& o) {
+  if (o.interrupt_every <= 0 || o.progress_every <= 0)
+    throw std::invalid_argument("ShorteningRunOptions: interrupt_every and progress_every must be > 0");
   const Clock::time_point t_start = Clock::now();
   ShorteningSummary sum;
   const std::filesystem::path dir = o.out_dir.empty() ? c.output.dir : o.out_dir;
@@ -550,6 +556,13 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
   double particle_steps = 0.0;
   const Clock::time_point t_loop = Clock::now();
   while (world.step_count() < end_step) {
+    if (o.interrupt && world.step_count() % o.interrupt_every == 0 && o.interrupt()) {
+      sum.termination = ShorteningSummary::Termination::kInterrupted;
+      sum.message = "interrupted at step " + std::to_string(world.step_count()) +
+                    " (checkpoint.bin holds it: resume continues the run)";
+      write_outputs(false, true);  // timeseries.csv and breaks.csv are flushed row by row
+      break;
+    }
     if (!world.step()) {
       sum.termination = ShorteningSummary::Termination::kUnstable;
       sum.message = world.status().message + " (state in particles/unstable_<step>.csv)";
@@ -576,6 +589,7 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
     const bool ckpt = last || s % every_ckpt == 0;
     if (snap || ckpt) write_outputs(snap, ckpt);
     progress.update(s, particle_steps);
+    if (o.progress && (s % o.progress_every == 0 || last)) o.progress(s, end_step);
   }
   progress.finish();
   const double loop = seconds_since(t_loop);

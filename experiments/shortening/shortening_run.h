@@ -16,10 +16,17 @@
 // far (the failing state goes to particles/unstable_<step>.csv, never over a snapshot). A
 // resumed run rebuilds the World from initial_model.csv with the same bonds, checks that the
 // checkpoint belongs to it, and continues bitwise identically (any thread count).
+//
+// ShorteningRunOptions::interrupt (set by the Python module for Ctrl-C, never by the command)
+// stops a run at a whole step with termination "interrupted": checkpoint.bin, timeseries.csv,
+// breaks.csv and summary.json are written at that step, so `resume` continues it bitwise. It is
+// asked before the first shortening step (after the generation and settling, which it does not
+// stop) and every interrupt_every steps.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -44,10 +51,16 @@ struct ShorteningRunOptions {
   /// from this seed (ensemble.h: perturb_last_bit); 0 = the model as given. Recorded in
   /// run.json's `initial_model`.
   uint64_t perturbation_seed = 0;
+  /// Asked every interrupt_every steps when set: true stops the run there ("interrupted").
+  std::function<bool()> interrupt;
+  int64_t interrupt_every = 100;  ///< [steps], > 0
+  /// Called every progress_every steps when set, and at the end: (step, end step).
+  std::function<void(int64_t step, int64_t end_step)> progress;
+  int64_t progress_every = 1000;  ///< [steps], > 0
 };
 
 struct ShorteningSummary {
-  enum class Termination { kCompleted, kUnstable };
+  enum class Termination { kCompleted, kUnstable, kInterrupted };
   Termination termination = Termination::kCompleted;
   std::string message;
   std::filesystem::path output_dir;
