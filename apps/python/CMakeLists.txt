@@ -21,7 +21,8 @@ set_target_properties(demcal_solver demcal_experiments demcal_calibration PROPER
                       POSITION_INDEPENDENT_CODE ON)
 set(DEMCAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/demcal)
 pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp py_biaxial.cpp py_objective.cpp
-                    ../biaxial_options.cpp)
+                    py_analysis.cpp py_shortening.cpp py_lab.cpp
+                    ../biaxial_options.cpp ../analyze_options.cpp ../lab_options.cpp)
 set_target_properties(demcal_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${DEMCAL_PYTHON_DIR})
 target_link_libraries(demcal_python PRIVATE demcal_calibration demcal_experiments)

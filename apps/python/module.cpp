@@ -30,4 +30,7 @@ PYBIND11_MODULE(_core, m) {
   demcal::python::register_scene(m);
   demcal::python::register_biaxial(m);
   demcal::python::register_objective(m);
+  demcal::python::register_analysis(m);
+  demcal::python::register_shortening(m);
+  demcal::python::register_lab(m);
 }

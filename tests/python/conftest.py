@@ -28,3 +28,13 @@ def demcal_command():
         return subprocess.run([binary, *map(str, args)], cwd=cwd or SOURCE, check=True,
                               capture_output=True, text=True)
     return run
+
+
+@pytest.fixture(scope="session")
+def li2022_data():
+    """../shared/data/li2022 beside the project (the paper's data, never copied into it)."""
+    path = SOURCE.parent / "shared" / "data" / "li2022"
+    if not (path / "snapshots").is_dir():
+        pytest.fail(f"the paper's data is missing: {path} (../shared/data/li2022 beside the project; "
+                    "CI always has it)")
+    return path
