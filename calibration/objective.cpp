@@ -1,5 +1,7 @@
 #include "calibration/objective.h"
 
+#include "solver/cancellation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -122,7 +124,14 @@ std::vector<Evaluation> SuiteObjective::evaluate_batch(const std::vector<std::ve
   const BatchRunner::Simulate sim = [this](const std::vector<double>& v, int jobs) { return simulate(v, jobs); };
   runner_->run(to_run, sim, [&](int i, EvaluationRecord r) {
     if (r.status != "invalid_material") ++simulations_;  // (nothing was run for those)
-    if (log_) r = log_->append(r);
+    if (cancellation_requested()) {
+      // Its tests may have been stopped part-way (solver/cancellation.h): not a result, and
+      // never logged, so that a resumed campaign runs the point again.
+      r.status = "cancelled";
+      r.message = "cancelled before it finished (not logged)";
+    } else if (log_) {
+      r = log_->append(r);
+    }
     for (std::size_t n = 0; n < owners[i].size(); ++n) {
       Evaluation& e = out[owners[i][n]];
       e.record = r;

@@ -2,6 +2,8 @@
 // The per-step kernels are templates (step_kernels.inc) included at the end of this file.
 #include "solver/world.h"
 
+#include "solver/cancellation.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -66,6 +68,7 @@ const char* to_string(WorldState s) {
     case WorldState::kOk: return "ok";
     case WorldState::kUnstable: return "unstable";
     case WorldState::kParticleLost: return "particle_lost";
+    case WorldState::kCancelled: return "cancelled";
   }
   return "?";
 }
@@ -1051,6 +1054,7 @@ double World::critical_time_step() {
 
 bool World::step() {
   if (!status_.ok()) return false;
+  if (cancellation_requested()) [[unlikely]] return cancel();
   if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
   const double t0 = wall_seconds();
   if (need_rebuild_) rebuild();
@@ -1067,6 +1071,13 @@ bool World::step() {
   pass_seconds_.integrate += t3 - t2;
   pass_seconds_.other += t4 - t3;
   return status_.ok();
+}
+
+bool World::cancel() {
+  status_.state = WorldState::kCancelled;
+  status_.message = "cancelled at step " + std::to_string(step_count()) + " (the run was asked to stop)";
+  status_.step = step_count();
+  return false;
 }
 
 void World::finish_step() {

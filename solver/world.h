@@ -125,6 +125,7 @@ enum class WorldState {
   kOk,
   kUnstable,      ///< non-finite value, too large a step, or energy growth
   kParticleLost,  ///< a particle left the domain (policy kStop)
+  kCancelled,     ///< demcal::request_cancellation() (solver/cancellation.h): the step was not taken
 };
 const char* to_string(WorldState s);
 
@@ -311,6 +312,9 @@ class World {
   void gather_and_integrate();
   void dispatch_pair_forces();
   void dispatch_integrate();
+  /// Sets the status kCancelled (solver/cancellation.h); false. Out of line and cold: the
+  /// step's hot path holds only the flag's load.
+  [[gnu::cold, gnu::noinline]] bool cancel();
   void finish_step();
   void compute_domain();
   /// Overlap [m] of internal particle i with line wall w (negative when apart).

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "physics_scenes.h"
+#include "solver/cancellation.h"
 
 namespace demcal {
 namespace {
@@ -153,6 +154,36 @@ TEST_CASE("A particle leaving the domain stops the run or is removed", "[physics
     // The removed particle carries no energy any more.
     CHECK(w.kinetic_energy() == 0.0);
   }
+}
+
+}  // namespace demcal
+
+namespace demcal {
+
+TEST_CASE("A cancellation request fails the next step without computing it", "[physics]") {
+  // solver/cancellation.h: what the Python module's Ctrl-C uses to stop every simulation.
+  World w(compressed_block());
+  w.set_time_step(0.1 * w.critical_time_step());
+  for (int k = 0; k < 10; ++k) REQUIRE(w.step());
+  const std::vector<Vec2> before(w.positions().begin(), w.positions().end());
+  request_cancellation();
+  const bool stepped = w.step();
+  clear_cancellation();
+  CHECK_FALSE(stepped);
+  CHECK(w.status().state == WorldState::kCancelled);
+  CHECK(w.status().message.find("cancelled at step 10") != std::string::npos);
+  CHECK(w.step_count() == 10);
+  for (int i = 0; i < w.num_particles(); ++i) {
+    CHECK(w.positions()[i].x == before[i].x);
+    CHECK(w.positions()[i].y == before[i].y);
+  }
+  CHECK_FALSE(w.step());  // a cancelled World stays failed, as an unstable one does
+  // The request cleared, a new World steps, and bitwise as one never near a request.
+  World a(compressed_block()), b(compressed_block());
+  a.set_time_step(0.1 * a.critical_time_step());
+  b.set_time_step(0.1 * b.critical_time_step());
+  for (int k = 0; k < 20; ++k) REQUIRE((a.step() && b.step()));
+  for (int i = 0; i < a.num_particles(); ++i) CHECK(a.positions()[i].x == b.positions()[i].x);
 }
 
 }  // namespace demcal
