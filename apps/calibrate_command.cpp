@@ -32,34 +32,11 @@ void add_common(CLI::App* cmd, CalibrateArguments& a) {
   cmd->add_flag("--quiet", a.quiet, "Only the result lines on stdout");
 }
 
-std::string default_out(const CampaignConfig& c) { return "out/calibrate_" + c.name + (c.quick ? "_quick" : ""); }
-
-/// Reads the configuration and applies the command line; throws scene::ConfigError.
-CampaignConfig load(const CalibrateArguments& a) {
-  CampaignConfig c = calibration::read_campaign_config(a.config, a.quick);
-  if (!a.method.empty()) {
-    const auto& names = calibration::campaign_method_names();
-    if (std::find(names.begin(), names.end(), a.method) == names.end())
-      throw scene::ConfigError(a.config, "--method", 0, "'" + a.method + "' is not a method");
-    c.method.name = a.method;
-  }
-  return c;
-}
-
-std::string command_line(const CalibrateArguments& a, const char* name) {
-  std::string s = std::string("demcal ") + name + " " + a.config;
-  if (!a.method.empty()) s += " --method " + a.method;
-  if (a.quick) s += " --quick";
-  if (a.resume) s += " --resume";
-  if (!a.out.empty()) s += " --out " + a.out;
-  return s;
-}
-
 int calibrate(const CalibrateArguments& a, const calibration::MpiSession& mpi, std::ostream& out, std::ostream& err,
               const char* name, std::filesystem::path* out_dir, std::string* material_file) {
   CampaignConfig c;
   try {
-    c = load(a);
+    c = load_campaign(a);
   } catch (const scene::ConfigError& e) {
     if (mpi.rank() == 0) err << "error: " << e.what() << "\n";
     return kExitInvalidInput;
@@ -76,7 +53,7 @@ int calibrate(const CalibrateArguments& a, const calibration::MpiSession& mpi, s
   }
   std::unique_ptr<calibration::MpiRunner> runner;
   if (mpi.active()) runner = std::make_unique<calibration::MpiRunner>(mpi, cores);
-  const std::filesystem::path dir = a.out.empty() ? default_out(c) : a.out;
+  const std::filesystem::path dir = a.out.empty() ? default_campaign_out(c) : a.out;
   if (out_dir) *out_dir = dir;
   if (!a.resume && std::filesystem::exists(dir / "evaluations.csv")) {
     err << "error: " << (dir / "evaluations.csv").string()
@@ -113,7 +90,7 @@ int calibrate(const CalibrateArguments& a, const calibration::MpiSession& mpi, s
   if (runner) runner->stop_workers();
   calibration::CampaignReportInfo info;
   info.mpi_ranks = mpi.size();
-  info.command_line = command_line(a, name);
+  info.command_line = campaign_command_line(a, name);
   try {
     calibration::write_campaign_outputs(c, r, info, dir);
   } catch (const std::exception& e) {

@@ -25,23 +25,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "calibrate_options.h"
 #include "calibration/mpi_runner.h"
 
 namespace demcal::cli {
-
-struct CalibrateArguments {
-  std::string config;
-  std::string out;        ///< empty = out/calibrate_<name>[_quick]
-  std::string method;     ///< empty = the configuration's
-  bool quick = false;     ///< the configuration's [quick] preset
-  bool resume = false;
-  bool no_figures = false;
-  bool quiet = false;
-  // pipeline only
-  std::string sandbox;                       ///< empty = data/shortening/li2022.toml
-  std::string from;                          ///< initial model file for the shortening
-  std::optional<double> total_shortening;    ///< [m]
-};
 
 CLI::App* add_calibrate_command(CLI::App& app, CalibrateArguments& args);
 CLI::App* add_pipeline_command(CLI::App& app, CalibrateArguments& args);

@@ -36,6 +36,7 @@ class Tracker {
 
   /// Residuals of a batch of unit points; nullopt for failures and for points over the budget.
   std::vector<std::optional<std::vector<double>>> residuals(const std::vector<UnitPoint>& unit) {
+    ask_interrupt();
     ++batches_;
     std::vector<std::optional<std::vector<double>>> out(unit.size());
     std::vector<std::vector<double>> values;
@@ -56,8 +57,18 @@ class Tracker {
       note(values[i], ev[i]);
       if (ev[i].ok()) out[where[i]] = ev[i].record.residuals;
     }
+    ask_interrupt();
     return out;
   }
+
+  /// CampaignRunOptions::interrupt: once it says stop, no point is run any more and the
+  /// methods see should_stop(), as after a hit.
+  void ask_interrupt() {
+    if (interrupted_ || !o_.interrupt || !o_.interrupt()) return;
+    interrupted_ = true;
+    stop_ = true;
+  }
+  bool interrupted() const { return interrupted_; }
 
   std::optional<double> objective(const UnitPoint& u) {
     const auto r = residuals({u});
@@ -156,7 +167,7 @@ class Tracker {
   std::vector<CampaignStep> history_;
   int simulations_ = 0, from_log_ = 0, failures_ = 0, batches_ = 0;
   int tests_rerun_dt_ = 0, points_with_dt_reruns_ = 0;
-  bool hit_ = false, stop_ = false, exhausted_ = false;
+  bool hit_ = false, stop_ = false, exhausted_ = false, interrupted_ = false;
 };
 
 // When the targets were not all hit: a linear model of the residuals around the best point
@@ -250,6 +261,7 @@ const char* to_string(CampaignResult::Status s) {
     case CampaignResult::kHit: return "hit";
     case CampaignResult::kNotReached: return "not_reached";
     case CampaignResult::kFailed: return "failed";
+    case CampaignResult::kInterrupted: return "interrupted";
   }
   return "?";
 }
@@ -302,6 +314,14 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
   }
   tracker.fill(r);
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto interrupted = [&](const std::string& where) {
+    r.status = CampaignResult::kInterrupted;
+    r.message = "interrupted " + where + " after " + std::to_string(r.points) +
+                " points; evaluations.csv holds every finished evaluation: resume continues the campaign";
+    r.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+  if (tracker.interrupted()) return interrupted("during the search");
   if (!r.has_best) {
     r.status = CampaignResult::kFailed;
     r.message = "no successful evaluation (" + method_message + ")";
@@ -319,6 +339,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     r.diagnosis = diagnose(c, r, tracker.successes());
   }
   // The calibrated material on fresh specimens (on this process's cores; with MPI on rank 0).
+  if (!c.validation.seeds.empty() && o.interrupt && o.interrupt()) return interrupted("before the validation");
   if (!c.validation.seeds.empty()) {
     if (o.progress) o.progress("validation of the calibrated material on " + std::to_string(c.validation.seeds.size()) +
                                " fresh seeds ...");
@@ -350,6 +371,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     r.confidence.noise = from;
     r.confidence.seeds = static_cast<int>(K);
     // The Bayesian posterior on the surrogate, with the same noise (posterior.h).
+    if (c.bayesian.enabled && o.interrupt && o.interrupt()) return interrupted("before the posterior");
     if (c.bayesian.enabled) {
       if (o.progress) o.progress("posterior on the surrogate (" + std::to_string(c.bayesian.iterations) + " rounds of " +
                                  std::to_string(c.bayesian.points_per_iteration) + " simulations) ...");
