@@ -21,16 +21,22 @@ set_target_properties(demcal_solver demcal_experiments demcal_calibration PROPER
                       POSITION_INDEPENDENT_CODE ON)
 set(DEMCAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/demcal)
 pybind11_add_module(demcal_python MODULE module.cpp py_material.cpp py_scene.cpp py_biaxial.cpp py_objective.cpp
-                    py_analysis.cpp py_shortening.cpp py_lab.cpp
-                    ../biaxial_options.cpp ../analyze_options.cpp ../lab_options.cpp)
+                    py_analysis.cpp py_shortening.cpp py_lab.cpp py_campaign.cpp
+                    ../biaxial_options.cpp ../analyze_options.cpp ../lab_options.cpp
+                    ../calibrate_options.cpp)
 set_target_properties(demcal_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${DEMCAL_PYTHON_DIR})
 target_link_libraries(demcal_python PRIVATE demcal_calibration demcal_experiments)
 target_include_directories(demcal_python PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_SOURCE_DIR}/apps)
-# The pure-Python part of the package, copied beside the extension at build time.
-add_custom_command(TARGET demcal_python POST_BUILD
+# The pure-Python part of the package, copied beside the extension whenever it changes (a
+# build after an edit of __init__.py alone updates the build tree too).
+add_custom_command(OUTPUT ${DEMCAL_PYTHON_DIR}/__init__.py
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/demcal/__init__.py
-          ${DEMCAL_PYTHON_DIR}/__init__.py)
+          ${DEMCAL_PYTHON_DIR}/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/demcal/__init__.py
+  COMMENT "demcal Python package: __init__.py")
+add_custom_target(demcal_python_package ALL DEPENDS ${DEMCAL_PYTHON_DIR}/__init__.py)
+add_dependencies(demcal_python demcal_python_package)
 # `cmake --install`: into Python's site-packages of the install prefix.
 set(DEMCAL_PYTHON_INSTALL_DIR lib/python3/dist-packages/demcal CACHE STRING
     "Install folder of the Python package, relative to CMAKE_INSTALL_PREFIX")

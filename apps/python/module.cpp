@@ -33,4 +33,5 @@ PYBIND11_MODULE(_core, m) {
   demcal::python::register_analysis(m);
   demcal::python::register_shortening(m);
   demcal::python::register_lab(m);
+  demcal::python::register_campaign(m);
 }

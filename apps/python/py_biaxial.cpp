@@ -23,6 +23,7 @@
 #include "calibration/suite_report.h"
 #include "experiments/material/material_file.h"
 #include "py_bindings.h"
+#include "py_interrupt.h"
 
 namespace py = pybind11;
 
@@ -117,13 +118,13 @@ void register_biaxial(py::module_& m) {
               e.discard_as_unraisable("demcal.biaxial progress callback");
             }
           };
-        calibration::BiaxialSuiteResult r;
-        {
-          py::gil_scoped_release release;
-          r = calibration::run_biaxial_suite(mat, o, on_test);
-          if (out && r.status != calibration::BiaxialSuiteResult::kInvalidInput)
+        // Ctrl-C cancels the tests in progress (py_interrupt.h): then nothing is written.
+        const calibration::BiaxialSuiteResult r = run_interruptible([&] {
+          calibration::BiaxialSuiteResult r = calibration::run_biaxial_suite(mat, o, on_test);
+          if (out && r.status != calibration::BiaxialSuiteResult::kInvalidInput && !cancellation_requested())
             cli::write_biaxial_outputs(mat, a.material, r, o, *out);
-        }
+          return r;
+        });
         if (r.status == calibration::BiaxialSuiteResult::kInvalidInput)
           throw py::value_error("biaxial: " + r.message);
         return py::module_::import("json").attr("loads")(

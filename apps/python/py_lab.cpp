@@ -23,6 +23,7 @@
 #include "lab_options.h"
 #include "experiments/material/material_file.h"
 #include "py_bindings.h"
+#include "py_interrupt.h"
 
 namespace py = pybind11;
 
@@ -168,14 +169,14 @@ py::object run_lab(const std::string& test, const lab::LabTestFunction& function
         e.discard_as_unraisable("demcal lab test progress callback");
       }
     };
-  lab::LabSeedsResult r;
-  {
-    py::gil_scoped_release release;
-    r = lab::run_lab_seeds(test, function, mat, cli::lab_seed_list(a), a.threads, a.jobs, on_seed);
+  // Ctrl-C cancels the tests in progress (py_interrupt.h): then nothing more is written.
+  lab::LabSeedsResult r = run_interruptible([&] {
+    lab::LabSeedsResult r = lab::run_lab_seeds(test, function, mat, cli::lab_seed_list(a), a.threads, a.jobs, on_seed);
     r.options = options;
     if (amend) amend(r);
-    if (out) lab::write_lab_outputs(r, material_file, *out);
-  }
+    if (out && !cancellation_requested()) lab::write_lab_outputs(r, material_file, *out);
+    return r;
+  });
   // As the command: invalid input (options, or e.g. a specimen too small for its particles) is
   // an error, raised after the files are written.
   if (r.status == lab::LabResult::kInvalidInput) throw py::value_error(test + ": " + r.message);

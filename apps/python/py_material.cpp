@@ -54,7 +54,7 @@ void insert_value(toml::table& t, const std::string& k, const py::handle& v, con
   } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
     t.insert(k, to_toml_array(v, key));
   } else {
-    throw py::type_error("material: key '" + key + "': a " +
+    throw py::type_error("key '" + key + "': a " +
                          std::string(py::str(v.get_type().attr("__name__"))) +
                          " is not a TOML value (use bool, int, float, str, dict or list)");
   }
@@ -112,6 +112,14 @@ void register_material(py::module_& m) {
       },
       "A material from keyword arguments, as the keys of a material file: "
       "material(name=..., contact={...}, bonds={...}, particles={...}, stress={...}).");
+  m.def(
+      "_to_toml",
+      [](const py::dict& d) {
+        std::ostringstream text;
+        text << to_toml_table(d, "");
+        return text.str();
+      },
+      py::arg("table"), "A dict (of bool, int, float, str, dict and list) as TOML text (toml++).");
 }
 
 }  // namespace demcal::python

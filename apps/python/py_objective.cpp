@@ -25,6 +25,7 @@
 #include "calibration/campaign_config.h"
 #include "calibration/objective.h"
 #include "py_bindings.h"
+#include "py_interrupt.h"
 
 namespace py = pybind11;
 
@@ -95,11 +96,7 @@ void register_objective(py::module_& m) {
           "__call__",
           [](PyObjective& o, const std::vector<double>& values) {
             const std::vector<double> x = checked_point(o, values);
-            calibration::Evaluation e;
-            {
-              py::gil_scoped_release release;
-              e = o.f->evaluate(x);
-            }
+            const calibration::Evaluation e = run_interruptible([&] { return o.f->evaluate(x); });
             return evaluation_dict(*o.f, e);
           },
           py::arg("values"), "Evaluates one point (physical values in parameter order).")
@@ -107,11 +104,8 @@ void register_objective(py::module_& m) {
           "evaluate_batch",
           [](PyObjective& o, const std::vector<std::vector<double>>& points) {
             for (const auto& p : points) checked_point(o, p);
-            std::vector<calibration::Evaluation> es;
-            {
-              py::gil_scoped_release release;
-              es = o.f->evaluate_batch(points);
-            }
+            const std::vector<calibration::Evaluation> es =
+                run_interruptible([&] { return o.f->evaluate_batch(points); });
             py::list out;
             for (const auto& e : es) out.append(evaluation_dict(*o.f, e));
             return out;

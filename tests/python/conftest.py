@@ -24,8 +24,8 @@ def demcal_command():
     if not pathlib.Path(binary).exists():
         pytest.fail(f"the demcal command is not at {binary} (set DEMCAL_BINARY)")
 
-    def run(*args, cwd=None):
-        return subprocess.run([binary, *map(str, args)], cwd=cwd or SOURCE, check=True,
+    def run(*args, cwd=None, check=True):
+        return subprocess.run([binary, *map(str, args)], cwd=cwd or SOURCE, check=check,
                               capture_output=True, text=True)
     return run
 

@@ -67,3 +67,24 @@ def test_bad_options_are_named(source, monkeypatch):
         demcal.biaxial("data/materials/li2022.toml", profile="slow")
     with pytest.raises(ValueError, match="pressure"):
         demcal.biaxial("data/materials/li2022.toml", pressures_mpa=[-1.0])
+
+
+def test_ctrl_c_cancels_the_suite_at_once_and_writes_nothing(source, tmp_path, monkeypatch):
+    import os
+    import signal
+    import threading
+    import time
+    monkeypatch.chdir(source)
+    # The paper's profile and five pressures: tens of seconds; Ctrl-C after 1 s.
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        demcal.biaxial("data/materials/li2022.toml", out=tmp_path / "cancelled", profile="paper")
+    assert time.monotonic() - t0 < 5.0  # cancelled within a step of each test, not at their end
+    timer.cancel()
+    assert not (tmp_path / "cancelled" / "summary.json").exists()
+    # The cancellation is over: the next suite runs and gives the command's numbers.
+    a = demcal.biaxial("data/materials/li2022.toml", **OPTIONS)
+    b = demcal.biaxial("data/materials/li2022.toml", jobs=1, **OPTIONS)
+    assert a["envelope"] == b["envelope"] and a["status"] == "ok"

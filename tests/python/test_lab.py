@@ -97,3 +97,17 @@ def test_bad_lab_options_are_named(source, monkeypatch):
         demcal.repose(SAND, width=0.004, height=0.002)
     with pytest.raises(demcal.ConfigError):
         demcal.ucs("data/materials/no_such.toml")
+
+
+def test_ctrl_c_cancels_the_tests_and_writes_no_summary(source, tmp_path, monkeypatch):
+    import os
+    import signal
+    import threading
+    monkeypatch.chdir(source)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        demcal.ucs(ROCK, out=tmp_path / "ucs", seeds=3)  # three 4 km x 8 km specimens: seconds each
+    timer.cancel()
+    assert not (tmp_path / "ucs" / "summary.json").exists()
+    assert (tmp_path / "ucs" / "material.toml").exists()  # written before the tests, as the command does

@@ -59,3 +59,22 @@ def test_parameters_bounds_and_material(evaluated):
     assert m["bonds"]["shear_strength"] == POINT[0] and m["contact"]["friction"] == POINT[1]
     with pytest.raises(ValueError, match="2 parameters"):
         f([1.0])
+
+
+def test_ctrl_c_during_an_evaluation_logs_nothing(source, tmp_path):
+    import os
+    import signal
+    import threading
+    log = tmp_path / "evaluations.csv"
+    f = demcal.Objective(source / CAMPAIGN, quick=True, log=log, resume=False)
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        f(POINT)
+    timer.cancel()
+    rows = [line for line in log.read_text().splitlines() if line and not line.startswith("#")]
+    assert len(rows) == 1  # the header only: a cancelled evaluation is not a result
+    e = f(POINT)  # runs again, in full
+    assert e["status"] == "ok" and not e["from_log"]
+    g = demcal.Objective(source / CAMPAIGN, quick=True)
+    assert g(POINT)["observables"] == e["observables"]

@@ -159,3 +159,23 @@ def test_ctrl_c_stops_a_run_that_resumes_bitwise(source, tmp_path, demcal_comman
     assert summary["termination"] == "completed" and summary["start_step"] == stopped["steps"]
     for name in ["timeseries.csv", "checkpoint.bin", f"particles_{steps:010d}.csv"]:
         assert filecmp.cmp(tmp_path / "cli" / name, tmp_path / "py" / name, shallow=False), name
+
+
+def test_a_scene_from_keywords_is_the_file_s(source, tmp_path):
+    import tomllib
+    path = source / "data/scenes/bonded_beam.toml"
+    with open(path, "rb") as f:
+        keys = tomllib.load(f)
+    a = demcal.load_scene(path).run(out=tmp_path / "file")
+    b = demcal.scene(folder=path.parent, **keys).run(out=tmp_path / "keywords")
+    assert a["termination"] == b["termination"] == "completed"
+    # resolved_scene.json names the scene's file ("<keyword arguments>" here); the rest is the same.
+    import json
+    ra, rb = (json.loads((tmp_path / d / "resolved_scene.json").read_text()) for d in ("file", "keywords"))
+    assert ra["scene"] == rb["scene"]
+    for d in ("file", "keywords"):
+        (tmp_path / d / "resolved_scene.json").unlink()
+    compare_folders(tmp_path / "file", tmp_path / "keywords")
+    with pytest.raises(demcal.ConfigError) as e:
+        demcal.scene(folder=path.parent, **dict(keys, dt_factor="fast"))
+    assert "<keyword arguments>" in str(e.value)

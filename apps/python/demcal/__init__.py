@@ -14,8 +14,8 @@ from ._core import (  # noqa: F401
     load_scene,
     parse_scene,
     World,
-    Objective,
 )
+from ._core import Objective as _Objective
 
 import numpy as _np
 
@@ -143,3 +143,85 @@ def brazilian(material, out=None, progress=None, **options):
 def repose(material, out=None, progress=None, **options):
     """The angle of repose test of ``demcal repose``. Arguments and result as demcal.ucs."""
     return _lab_table(_repose(material, out=out, progress=progress, **options))
+
+
+from ._core import _calibrate, _to_toml  # noqa: E402
+
+
+def campaign_file(campaign, folder):
+    """Writes a campaign given as Python objects into ``folder`` and returns its path.
+
+    campaign: a dict with the keys of a campaign file (docs/calibration.md): name, material,
+    targets, parameter (a list of dicts), suite, method, quick, validation, bayesian, ... .
+    ``material`` may be a Material (written to folder/material.toml) or a path; ``targets`` a
+    dict with the keys of a target file (name, target: a list of dicts; written to
+    folder/targets.toml) or a path. Relative paths are taken from the current directory.
+    The campaign goes to folder/campaign.toml, which the result's config.json and report.md
+    then name. A path given instead of a dict is returned as it is.
+    """
+    import os
+    if not isinstance(campaign, dict):
+        return campaign
+    os.makedirs(folder, exist_ok=True)
+    c = dict(campaign)
+    material = c.get("material")
+    if isinstance(material, Material):
+        path = os.path.join(folder, "material.toml")
+        material.write(path, "Start material of a campaign given from Python")
+        c["material"] = os.path.abspath(path)
+    elif material is not None:
+        c["material"] = os.path.abspath(os.fspath(material))
+    targets = c.get("targets")
+    if isinstance(targets, dict):
+        path = os.path.join(folder, "targets.toml")
+        with open(path, "w") as f:
+            f.write("# Targets of a campaign given from Python\n" + _to_toml(targets))
+        c["targets"] = os.path.abspath(path)
+    elif targets is not None:
+        c["targets"] = os.path.abspath(os.fspath(targets))
+    path = os.path.join(folder, "campaign.toml")
+    with open(path, "w") as f:
+        f.write("# A campaign given from Python (demcal.campaign_file)\n" + _to_toml(c))
+    return path
+
+
+class Objective(_Objective):
+    """A campaign's objective as a callable (docs/python.md). ``campaign``: a campaign file, or
+    a dict as demcal.campaign_file takes (written into ``folder``, default a temporary one)."""
+
+    def __init__(self, campaign, quick=False, log=None, resume=True, folder=None):
+        if isinstance(campaign, dict):
+            import tempfile
+            folder = folder or tempfile.mkdtemp(prefix="demcal_campaign_")
+            campaign = campaign_file(campaign, folder)
+        super().__init__(campaign, quick=quick, log=log, resume=resume)
+
+
+def calibrate(campaign, out=None, method=None, quick=False, resume=False, progress=None):
+    """The calibration campaign of ``demcal calibrate CONFIG.toml``: the same search, the same
+    files in ``out`` (default out/calibrate_<name>[_quick]; no figures).
+
+    campaign: a campaign file, or a dict as demcal.campaign_file takes (written into
+    OUT/inputs). method: replaces the file's (``--method``); quick: its [quick] preset.
+    progress(line): the command's progress lines. A folder that holds an evaluations.csv is
+    refused unless resume=True, which takes the known points from it. Ctrl-C stops the campaign
+    after the batch of evaluations in progress, with every finished one in evaluations.csv,
+    and raises KeyboardInterrupt; resume=True continues it.
+    Returns summary.json as a dict (calibration/campaign_report.h; SI units), with "out".
+    """
+    import os
+    if isinstance(campaign, dict):
+        if out is None:
+            raise ValueError("calibrate: a campaign given as a dict needs an out folder")
+        campaign = campaign_file(campaign, os.path.join(os.fspath(out), "inputs"))
+    return _calibrate(campaign, out=out, method=method or "", quick=quick, resume=resume, progress=progress)
+
+
+def scene(folder=None, **keys):
+    """A scene from keyword arguments with the keys of a scene file (docs/scene-format.md):
+    ``scene(name=..., particles=[...], output={...}, ...)``; dicts are tables, lists arrays.
+    Relative paths in it are taken from ``folder`` (default the current directory). Errors name
+    the key as in a file called ``<keyword arguments>``."""
+    import os
+    base = os.path.abspath(os.fspath(folder) if folder is not None else os.getcwd())
+    return parse_scene(_to_toml(keys), os.path.join(base, "<keyword arguments>"))

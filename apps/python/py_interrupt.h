@@ -1,0 +1,68 @@
+// Ctrl-C for the long calls that run on worker threads (a suite, laboratory tests, an
+// objective, a campaign): run_interruptible(work) runs `work` on a thread of its own, with the
+// GIL released, while the calling thread (Python's main thread, where signals are handled)
+// asks Python for pending signals every 50 ms. On Ctrl-C it requests the cancellation of
+// every simulation in progress (solver/cancellation.h: each World::step() then fails at
+// once), waits for `work` to return, clears the request and raises KeyboardInterrupt. Results
+// made during the cancellation are dropped by the caller; SuiteObjective never logs them.
+// A second Python thread's demcal call in the same process is cancelled too.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "solver/cancellation.h"
+
+namespace demcal::python {
+
+template <typename Work>
+auto run_interruptible(Work&& work) -> decltype(work()) {
+  namespace py = pybind11;
+  using Result = decltype(work());
+  std::optional<Result> result;
+  std::exception_ptr failure;
+  std::optional<py::error_already_set> raised;
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        result.emplace(work());
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(m);
+      done = true;
+      cv.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(m);
+    while (!cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      lock.unlock();
+      {
+        py::gil_scoped_acquire acquire;
+        if (!raised && PyErr_CheckSignals() != 0) {
+          raised.emplace();  // fetches the pending KeyboardInterrupt
+          request_cancellation();
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  clear_cancellation();
+  if (raised) throw std::move(*raised);
+  if (failure) std::rethrow_exception(failure);
+  return std::move(*result);
+}
+
+}  // namespace demcal::python
