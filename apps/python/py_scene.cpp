@@ -27,6 +27,7 @@
 #include "experiments/scene/scene_config.h"
 #include "experiments/scene/scene_runner.h"
 #include "experiments/scene/scene_world.h"
+#include "experiments/scene/snapshot_writer.h"
 #include "py_bindings.h"
 
 namespace py = pybind11;
@@ -228,6 +229,15 @@ void register_scene(py::module_& m) {
           "the step in which the bond broke), bond (index into bonds), x, y [m] (the "
           "contact point), mode ('tension', 'shear', 'compression')")
       .def("kinetic_energy", [](PyWorld& pw) { return pw.w().kinetic_energy(); }, "[J]")
+      .def(
+          "write_snapshot",
+          [](PyWorld& pw, const std::filesystem::path& folder, bool vtk) {
+            std::filesystem::create_directories(folder);
+            scene::SnapshotWriter(folder, vtk).write(pw.w());
+          },
+          py::arg("folder"), py::arg("vtk") = false,
+          "Writes particles_<step>.csv of the current state into `folder`, the file `demcal run` "
+          "writes at that step (and particles_<step>.vtk with vtk=True).")
       .def(
           "set_velocities",
           [](PyWorld& pw, py::array_t<double, py::array::c_style | py::array::forcecast> velocities,

@@ -74,6 +74,10 @@ def test_stepping_from_python_gives_the_run_s_state(source, tmp_path, demcal_com
     bonds = world.bonds
     assert len(bonds["i"]) == world.bonds_created
     assert (~bonds["intact"]).sum() == len(breaks)
+    # The World's snapshot is the run's file, byte for byte.
+    world.write_snapshot(tmp_path / "py")
+    name = f"particles_{steps:010d}.csv"
+    assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
 
 
 def test_constant_arrays_are_read_only_views(source):
