@@ -19,6 +19,7 @@
 
 #include "analyze_options.h"
 #include "py_bindings.h"
+#include "py_options.h"
 
 namespace py = pybind11;
 
@@ -258,8 +259,8 @@ py::object stress_dict(const cli::AnalyzeOutcome& res) {
   return d;
 }
 
-const std::map<std::string, std::function<void(AnalyzeArguments&, const py::handle&)>>& setters() {
-  static const std::map<std::string, std::function<void(AnalyzeArguments&, const py::handle&)>> s = {
+const Setters<AnalyzeArguments>& setters() {
+  static const Setters<AnalyzeArguments> s = {
       {"format", [](AnalyzeArguments& a, const py::handle& v) { a.format = v.cast<std::string>(); }},
       {"origin", [](AnalyzeArguments& a, const py::handle& v) { a.origin = v.cast<std::vector<double>>(); }},
       {"fields", [](AnalyzeArguments& a, const py::handle& v) { a.no_fields = !v.cast<bool>(); }},
@@ -299,13 +300,7 @@ void register_analysis(py::module_& m) {
         a.out = out.string();
         a.no_figures = true;
         a.quiet = true;
-        for (const auto& item : kwargs) {
-          const std::string key = py::str(item.first);
-          const auto it = setters().find(key);
-          if (it == setters().end())
-            throw py::type_error("analyze: unknown option '" + key + "' (docs/python.md lists them)");
-          it->second(a, item.second);
-        }
+        apply_kwargs("analyze", setters(), a, kwargs);
         check_arguments(a);
         cli::AnalyzeOutcome res;
         {

@@ -24,6 +24,7 @@
 #include "experiments/material/material_file.h"
 #include "py_bindings.h"
 #include "py_interrupt.h"
+#include "py_options.h"
 
 namespace py = pybind11;
 
@@ -34,8 +35,8 @@ namespace {
 using cli::BiaxialArguments;
 
 // The arguments Python may set, by name, each with its setter.
-const std::map<std::string, std::function<void(BiaxialArguments&, const py::handle&)>>& setters() {
-  static const std::map<std::string, std::function<void(BiaxialArguments&, const py::handle&)>> s = {
+const Setters<BiaxialArguments>& setters() {
+  static const Setters<BiaxialArguments> s = {
       {"pressures_mpa", [](BiaxialArguments& a, const py::handle& v) { a.pressures_mpa = v.cast<std::vector<double>>(); }},
       {"seed", [](BiaxialArguments& a, const py::handle& v) { a.seed = v.cast<uint64_t>(); }},
       {"seeds", [](BiaxialArguments& a, const py::handle& v) { a.seeds = v.cast<int>(); }},
@@ -89,13 +90,7 @@ void register_biaxial(py::module_& m) {
           a.material = material_arg.cast<std::filesystem::path>().string();
           mat = material::read_material_file(a.material);
         }
-        for (const auto& item : kwargs) {
-          const std::string key = py::str(item.first);
-          const auto it = setters().find(key);
-          if (it == setters().end())
-            throw py::type_error("biaxial: unknown option '" + key + "' (docs/python.md lists them)");
-          it->second(a, item.second);
-        }
+        apply_kwargs("biaxial", setters(), a, kwargs);
         check_choice("profile", a.profile, {"paper", "fast"});
         check_choice("boundary", a.boundary, {"rigid", "membrane"});
         check_choice("membrane_ends", a.membrane_ends, {"free", "anchored", "clamped"});

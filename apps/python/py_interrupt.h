@@ -1,4 +1,6 @@
-// Ctrl-C for the long calls that run on worker threads (a suite, laboratory tests, an
+// Ctrl-C for the module's long calls.
+//
+// For those that run on worker threads (a suite, laboratory tests, an
 // objective, a campaign): run_interruptible(work) runs `work` on a thread of its own, with the
 // GIL released, while the calling thread (Python's main thread, where signals are handled)
 // asks Python for pending signals every 50 ms. On Ctrl-C it requests the cancellation of
@@ -21,6 +23,18 @@
 #include "solver/cancellation.h"
 
 namespace demcal::python {
+
+/// For runs on the calling thread that stop themselves at a whole step when asked (Scene.run,
+/// demcal.shortening): true when Ctrl-C is pending, or an error is already kept in `raised`
+/// (e.g. from a progress callback); the pending KeyboardInterrupt is fetched into `raised`.
+/// Called without the GIL.
+inline bool python_interrupt_pending(std::optional<pybind11::error_already_set>& raised) {
+  if (raised) return true;
+  pybind11::gil_scoped_acquire acquire;
+  if (PyErr_CheckSignals() == 0) return false;
+  raised.emplace();
+  return true;
+}
 
 template <typename Work>
 auto run_interruptible(Work&& work) -> decltype(work()) {

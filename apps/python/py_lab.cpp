@@ -24,6 +24,7 @@
 #include "experiments/material/material_file.h"
 #include "py_bindings.h"
 #include "py_interrupt.h"
+#include "py_options.h"
 
 namespace py = pybind11;
 
@@ -35,9 +36,6 @@ using cli::BrazilianArguments;
 using cli::LabArguments;
 using cli::ReposeArguments;
 using cli::UcsArguments;
-
-template <typename A>
-using Setters = std::map<std::string, std::function<void(A&, const py::handle&)>>;
 
 // Options of every lab test (repose: not the platen ones, see lab_options.h).
 template <typename A>
@@ -109,29 +107,25 @@ const Setters<ReposeArguments>& repose_setters() {
   return s;
 }
 
+/// The arguments of a test from the keyword arguments, and its material (a demcal.Material
+/// or a file; `file`: the name summary.json gives it).
 template <typename A>
-void apply_kwargs(const char* test, const Setters<A>& setters, A& a, const py::kwargs& kwargs) {
-  for (const auto& item : kwargs) {
-    const std::string key = py::str(item.first);
-    const auto it = setters.find(key);
-    if (it == setters.end())
-      throw py::type_error(std::string(test) + ": unknown option '" + key + "' (docs/python.md lists them)");
-    it->second(a, item.second);
-  }
+material::DemMaterial lab_arguments(const char* test, const Setters<A>& setters, A& a, const py::object& arg,
+                                    const py::kwargs& kwargs, std::string* file) {
+  apply_kwargs(test, setters, a, kwargs);
   // The command line's checks (CLI::PositiveNumber and NonNegativeNumber there).
   if (a.seeds < 1) throw py::value_error(std::string(test) + ": seeds must be >= 1");
   if (a.threads < 0 || a.jobs < 0) throw py::value_error(std::string(test) + ": threads and jobs must be >= 0");
-}
-
-/// The material (a demcal.Material or a file) and the name summary.json gives its file.
-material::DemMaterial material_of(const py::object& arg, std::string* file) {
+  material::DemMaterial m;
   if (py::isinstance<material::DemMaterial>(arg)) {
-    material::DemMaterial m = arg.cast<material::DemMaterial>();
+    m = arg.cast<material::DemMaterial>();
     *file = "<python: demcal.Material '" + m.name + "'>";
-    return m;
+  } else {
+    *file = arg.cast<std::filesystem::path>().string();
+    m = material::read_material_file(*file);
   }
-  *file = arg.cast<std::filesystem::path>().string();
-  return material::read_material_file(*file);
+  a.material = *file;
+  return m;
 }
 
 py::dict curve_dict(const lab::Curve& c) {
@@ -205,10 +199,8 @@ void register_lab(py::module_& m) {
       "_ucs",
       [](py::object material, std::optional<std::filesystem::path> out, py::object progress, py::kwargs kwargs) {
         UcsArguments a;
-        apply_kwargs("ucs", ucs_setters(), a, kwargs);
         std::string file;
-        const material::DemMaterial mat = material_of(material, &file);
-        a.material = file;
+        const material::DemMaterial mat = lab_arguments("ucs", ucs_setters(), a, material, kwargs, &file);
         const lab::UcsOptions o = cli::ucs_options(a, mat);
         check_valid("ucs", o);
         return run_lab("ucs", lab::ucs_test(o), lab::describe(o), mat, file, a, out, progress);
@@ -218,10 +210,8 @@ void register_lab(py::module_& m) {
       "_brazilian",
       [](py::object material, std::optional<std::filesystem::path> out, py::object progress, py::kwargs kwargs) {
         BrazilianArguments a;
-        apply_kwargs("brazilian", brazilian_setters(), a, kwargs);
         std::string file;
-        const material::DemMaterial mat = material_of(material, &file);
-        a.material = file;
+        const material::DemMaterial mat = lab_arguments("brazilian", brazilian_setters(), a, material, kwargs, &file);
         const lab::BrazilianOptions o = cli::brazilian_options(a, mat);
         check_valid("brazilian", o);
         std::optional<lab::PropertySpread> ucs;
@@ -242,10 +232,8 @@ void register_lab(py::module_& m) {
       "_repose",
       [](py::object material, std::optional<std::filesystem::path> out, py::object progress, py::kwargs kwargs) {
         ReposeArguments a;
-        apply_kwargs("repose", repose_setters(), a, kwargs);
         std::string file;
-        const material::DemMaterial mat = material_of(material, &file);
-        a.material = file;
+        const material::DemMaterial mat = lab_arguments("repose", repose_setters(), a, material, kwargs, &file);
         const lab::ReposeOptions o = cli::repose_options(a);
         check_valid("repose", o);
         return run_lab("repose", lab::repose_test(o), lab::describe(o), mat, file, a, out, progress);

@@ -29,6 +29,7 @@
 #include "experiments/scene/scene_world.h"
 #include "experiments/scene/snapshot_writer.h"
 #include "py_bindings.h"
+#include "py_interrupt.h"
 
 namespace py = pybind11;
 
@@ -93,12 +94,7 @@ void register_scene(py::module_& m) {
             // Ctrl-C: the run asks every 100 steps; Python's handler runs here (the calling
             // thread, with the GIL), and its exception is kept until the run has stopped.
             std::optional<py::error_already_set> raised;
-            o.interrupt = [&raised] {
-              py::gil_scoped_acquire acquire;
-              if (PyErr_CheckSignals() == 0) return false;
-              raised.emplace();  // fetches the pending exception
-              return true;
-            };
+            o.interrupt = [&raised] { return python_interrupt_pending(raised); };
             scene::RunSummary summary;
             {
               py::gil_scoped_release release;

@@ -19,6 +19,7 @@
 #include "experiments/shortening/sandbox_config.h"
 #include "experiments/shortening/shortening_run.h"
 #include "py_bindings.h"
+#include "py_interrupt.h"
 
 namespace py = pybind11;
 
@@ -53,13 +54,7 @@ void register_shortening(py::module_& m) {
         o.threads = threads;
         o.quiet = true;
         std::optional<py::error_already_set> raised;
-        o.interrupt = [&raised] {
-          if (raised) return true;  // the progress callback raised
-          py::gil_scoped_acquire acquire;
-          if (PyErr_CheckSignals() == 0) return false;
-          raised.emplace();  // fetches the pending exception
-          return true;
-        };
+        o.interrupt = [&raised] { return python_interrupt_pending(raised); };
         if (!progress.is_none())
           o.progress = [&progress, &raised](int64_t step, int64_t end) {
             if (raised) return;
