@@ -3,7 +3,7 @@
 
 demcal.shortening runs a sandbox file as `demcal shortening` does and analyses its snapshots
 (demcal.analyze: wedge geometry, strain fields and faults, stress fields, bond breaks); this
-script then draws, from the arrays alone (no CSV is read back):
+script then draws, from the arrays it returns (and the last snapshot file for the particles):
   (a) the particles of the last snapshot by layer colour, with the surface, crest, toe and the
       fitted slope of the wedge;
   (b) the cumulative distortional strain of the last snapshot, with the tracked faults' onset
@@ -12,11 +12,13 @@ script then draws, from the arrays alone (no CSV is read back):
   (d) wedge height, width and slope angle against shortening.
 
     PYTHONPATH=build/python python3 docs/examples/sandbox_analysis.py [--config FILE]
-        [--total-shortening M] [--out DIR] [--analyze-only]
+        [--total-shortening M] [--from FILE] [--out DIR] [--analyze-only]
 
 Default: data/shortening/reduced.toml (507 rock discs in an 8 km box shortened 2 km; about
-1 s), which CI runs. The paper's case (about 3 minutes on 2 cores for 20 km):
-    ... sandbox_analysis.py --config data/shortening/li2022.toml --out out/li2022_py
+1 s), which CI runs. The paper's case from its initial model (about 3 minutes on 2 cores for
+20 km):
+    ... sandbox_analysis.py --config data/shortening/li2022.toml \
+        --from ../shared/data/li2022/init5km_xyr.dat --out out/li2022_py
 --analyze-only analyses and draws an existing run in OUT without running it again.
 Lengths are drawn in the unit of the run's tables (km at the paper's scale, m at the
 laboratory's); the arrays are in m and Pa.
@@ -38,6 +40,8 @@ root = pathlib.Path(__file__).resolve().parents[2]
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--config", default=str(root / "data/shortening/reduced.toml"))
 parser.add_argument("--total-shortening", type=float, default=None, help="[m] (the config's by default)")
+parser.add_argument("--from", dest="from_", default=None,
+                    help="initial model file, as demcal shortening --from (e.g. the paper's init5km_xyr.dat)")
 parser.add_argument("--out", default="out/sandbox_analysis")
 parser.add_argument("--analyze-only", action="store_true", help="analyse the run already in OUT")
 args = parser.parse_args()
@@ -49,7 +53,7 @@ if args.analyze_only:
 else:
     def progress(step, end):
         print(f"\r  step {step} of {end}", end="", flush=True)
-    summary = demcal.shortening(args.config, out=out, total_shortening=args.total_shortening,
+    summary = demcal.shortening(args.config, out=out, from_=args.from_, total_shortening=args.total_shortening,
                                 overwrite=True, progress=progress)
     print()
     if summary["termination"] != "completed":
