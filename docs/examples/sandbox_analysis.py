@@ -6,8 +6,8 @@ demcal.shortening runs a sandbox file as `demcal shortening` does and analyses i
 script then draws, from the arrays it returns (and the last snapshot file for the particles):
   (a) the particles of the last snapshot by layer colour, with the surface, crest, toe and the
       fitted slope of the wedge;
-  (b) the cumulative distortional strain of the last snapshot, with the tracked faults' onset
-      bands;
+  (b) the cumulative distortional strain of the last snapshot, with the principal faults
+      labelled where they were last active;
   (c) the largest principal stress sigma1 of the last stress grid, compression positive;
   (d) wedge height, width and slope angle against shortening.
 
@@ -109,12 +109,17 @@ if strain is not None and strain["ok"]:
     im = ax.imshow(field, origin="lower", extent=extent, cmap="magma_r", vmin=0, vmax=np.nanpercentile(field, 98))
     fig.colorbar(im, ax=ax, label="|distortional strain| [-]")
     f = strain["faults"]
+    act = strain["activity"]
     for k in range(len(f["id"])):
-        if f["principal"][k]:
-            ax.annotate(f["label"][k], (f["onset_centroid_x"][k] * scale, f["onset_centroid_y"][k] * scale),
-                        color="tab:blue" if f["sense"][k] == "forward" else "tab:green", fontsize=9, weight="bold")
+        if not f["principal"][k]:
+            continue
+        # Where the fault was last active: its band in the last step it was active in.
+        rows = np.flatnonzero(act["fault"] == k)
+        x, y = act["centroid_x"][rows[-1]], act["centroid_y"][rows[-1]]
+        ax.annotate(f["label"][k], (x * scale, y * scale),
+                    color="tab:blue" if f["sense"][k] == "forward" else "tab:green", fontsize=9, weight="bold")
     ax.set_title(f"(b) cumulative strain; {len(f['id'])} faults, "
-                 f"{int(np.sum(f['principal']))} principal (labels at their onset)")
+                 f"{int(np.sum(f['principal']))} principal (labelled where last active)")
     ax.set_aspect("equal")
 else:
     ax.set_title("(b) no strain fields (fewer than two snapshots)")

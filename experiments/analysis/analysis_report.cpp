@@ -20,7 +20,6 @@ constexpr double kKmPerMetre = 1e-3;
 // A length in km (or any number) with 10 significant digits: the paper's snapshots give 0.1 mm
 // in km; "nan" when not finite.
 std::string num(double v) { return csv_number(v); }
-std::string km(double metres) { return num(metres * kKmPerMetre); }
 
 using scene::json_number;
 ojson json_km(double metres) { return json_number(metres * kKmPerMetre); }
