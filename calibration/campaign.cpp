@@ -344,6 +344,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     if (o.progress) o.progress("validation of the calibrated material on " + std::to_string(c.validation.seeds.size()) +
                                " fresh seeds ...");
     r.validation = validate(f.material(r.best.parameters), c.tests, c.targets, c.validation.seeds, local.cores());
+    if (o.interrupt && o.interrupt()) return interrupted("during the validation");
     if (o.progress) {
       std::string line = "validation: " + r.validation.status + ",";
       for (const TargetValidation& t : r.validation.targets)
@@ -391,6 +392,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
       };
       r.posterior = posterior_filter(c.space, c.targets, r.best_unit, tracker.observed(), noise, steps, c.bayesian,
                                      simulate);
+      if (o.interrupt && o.interrupt()) return interrupted("during the posterior");
       if (o.progress) o.progress("posterior: " + r.posterior.message);
     }
   }

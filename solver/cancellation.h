@@ -1,6 +1,8 @@
 // A process-wide request to cancel the simulations in progress: once requested, every
 // World::step() fails at once with WorldState::kCancelled (nothing of that step is computed),
-// so any test or run, on any thread, ends within one step, as a failed run would.
+// so any test or run, on any thread, ends within one step, as a failed run would. The World's
+// state stays whole: the scene runner and the shortening stop as interrupted, with a
+// checkpoint at that step, and a World stepped again after the request is cleared goes on.
 //
 // The Python module requests it when Ctrl-C arrives during a laboratory test, a suite, an
 // objective or a campaign (apps/python/py_interrupt.h), and clears it when the call has

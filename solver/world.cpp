@@ -1053,7 +1053,11 @@ double World::critical_time_step() {
 // ----------------------------------------------------------------------------------------
 
 bool World::step() {
-  if (!status_.ok()) return false;
+  if (!status_.ok()) {
+    // A cancelled step computed nothing: once the request is cleared the World goes on.
+    if (status_.state != WorldState::kCancelled || cancellation_requested()) return false;
+    status_ = WorldStatus{};
+  }
   if (cancellation_requested()) [[unlikely]] return cancel();
   if (!(dt_ > 0.0)) throw std::logic_error("World::step: time step not set");
   const double t0 = wall_seconds();

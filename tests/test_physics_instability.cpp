@@ -177,13 +177,16 @@ TEST_CASE("A cancellation request fails the next step without computing it", "[p
     CHECK(w.positions()[i].x == before[i].x);
     CHECK(w.positions()[i].y == before[i].y);
   }
-  CHECK_FALSE(w.step());  // a cancelled World stays failed, as an unstable one does
-  // The request cleared, a new World steps, and bitwise as one never near a request.
-  World a(compressed_block()), b(compressed_block());
-  a.set_time_step(0.1 * a.critical_time_step());
+  // The request cleared, the same World goes on, bitwise as one never cancelled.
+  World b(compressed_block());
   b.set_time_step(0.1 * b.critical_time_step());
-  for (int k = 0; k < 20; ++k) REQUIRE((a.step() && b.step()));
-  for (int i = 0; i < a.num_particles(); ++i) CHECK(a.positions()[i].x == b.positions()[i].x);
+  for (int k = 0; k < 10; ++k) REQUIRE(w.step());
+  for (int k = 0; k < 20; ++k) REQUIRE(b.step());
+  REQUIRE(w.step_count() == 20);
+  for (int i = 0; i < w.num_particles(); ++i) {
+    CHECK(w.positions()[i].x == b.positions()[i].x);
+    CHECK(w.velocities()[i].y == b.velocities()[i].y);
+  }
 }
 
 }  // namespace demcal

@@ -2,6 +2,7 @@
 // uninterrupted run of N steps (particles, time series, breaks), through the library and
 // through the command line.
 #include "experiments/scene/scene_runner.h"
+#include "solver/cancellation.h"
 #include "shared_data.h"
 #include "test_scene_support.h"
 
@@ -133,5 +134,46 @@ TEST_CASE("li2022 demo: resumed on another thread count, bitwise identical", "[s
   for (const char* f : {"particles_0000000300.csv", "timeseries.csv"}) {
     INFO(f);
     CHECK(read_text(dir / "straight" / f) == read_text(dir / "resumed" / f));
+  }
+}
+
+TEST_CASE("a run cancelled from outside stops as interrupted and resumes bitwise", "[scene]") {
+  // solver/cancellation.h, as the Python module requests it for a Ctrl-C taken by another
+  // call: the World's next step fails with kCancelled, the runner writes a checkpoint at that
+  // whole step (termination "interrupted", not "unstable"), and a resume finishes the run as
+  // if nothing had happened. The request is made from the interrupt hook at step 2,000 (which
+  // itself answers "go on"), so the test does not depend on timing.
+  const auto dir = scene_tmp_dir("restart_cancelled");
+  auto scene = load_scene(kBeam);
+  for (auto& g : scene.setup.groups)
+    if (g.name == "puller") g.velocity.x *= 4.0;
+  RunOptions straight;
+  straight.quiet = true;
+  straight.output_dir = dir / "straight";
+  straight.steps = 4500;
+  REQUIRE(run_scene(scene, straight).ok());
+
+  RunOptions cancelled = straight;
+  cancelled.output_dir = dir / "cancelled";
+  int64_t asked = 0;
+  cancelled.interrupt = [&asked] {
+    asked += 100;
+    if (asked == 2000) demcal::request_cancellation();
+    return false;
+  };
+  const auto a = run_scene(scene, cancelled);
+  demcal::clear_cancellation();
+  CHECK(to_string(a.termination) == std::string("interrupted"));
+  CHECK(a.steps == 2000);
+  CHECK_FALSE(std::filesystem::exists(dir / "cancelled" / "unstable_0000002000.csv"));
+  RunOptions resumed = straight;
+  resumed.output_dir = dir / "cancelled";
+  resumed.resume = true;
+  const auto b = run_scene(scene, resumed);
+  REQUIRE(b.ok());
+  CHECK(b.start_step == 2000);
+  for (const char* f : {"particles_0000004500.csv", "timeseries.csv", "breaks.csv", "checkpoint.bin"}) {
+    INFO(f);
+    CHECK(read_text(dir / "straight" / f) == read_text(dir / "cancelled" / f));
   }
 }

@@ -15,6 +15,8 @@
 #include "experiments/shortening/random_fill.h"
 #include "experiments/shortening/sandbox_builder.h"
 #include "experiments/shortening/sandbox_config.h"
+#include "experiments/shortening/shortening_run.h"
+#include "solver/cancellation.h"
 #include "experiments/analysis/snapshot_series.h"
 #include "shared_data.h"
 #include "test_scene_support.h"
@@ -470,4 +472,41 @@ TEST_CASE("10 km from the paper's model: the wedge follows the paper's own run",
   CHECK(j["mean_abs_slope_diff_deg"].get<double>() < 5.0);
   CHECK(std::abs(j["last_height_ours_km"].get<double>() - j["last_height_paper_km"].get<double>()) < 0.5);
   CHECK(j["last_lost_ours"].get<int>() <= 30);  // the paper lost 7 by 10 km, 25 by 20 km
+}
+
+TEST_CASE("a shortening cancelled from outside stops as interrupted and resumes bitwise", "[shortening]") {
+  // solver/cancellation.h (the Python module's Ctrl-C taken by another call): the next step
+  // fails with kCancelled, the run checkpoints that whole step ("interrupted", no unstable_
+  // file), and a resume ends with the files of an uninterrupted run. The request comes from
+  // the progress callback at step 5,000, so the test does not depend on timing.
+  const auto dir = scene_tmp_dir("shortening_cancelled");
+  const SandboxConfig c = read_sandbox_config(kSource / "data/shortening/reduced.toml");
+  ShorteningRunOptions straight;
+  straight.quiet = true;
+  straight.out_dir = dir / "straight";
+  straight.total_shortening = 1000.0;
+  REQUIRE(run_shortening(c, straight).ok());
+
+  ShorteningRunOptions cancelled = straight;
+  cancelled.out_dir = dir / "cancelled";
+  cancelled.progress = [](int64_t step, int64_t) {
+    if (step == 5000) request_cancellation();
+  };
+  const ShorteningSummary a = run_shortening(c, cancelled);
+  clear_cancellation();
+  CHECK(a.termination == ShorteningSummary::Termination::kInterrupted);
+  CHECK(a.steps == 5000);
+  CHECK(nlohmann::json::parse(read_text(dir / "cancelled" / "summary.json"))["termination"] == "interrupted");
+  CHECK_FALSE(std::filesystem::exists(dir / "cancelled" / "particles" / "unstable_0000005000.csv"));
+  ShorteningRunOptions resumed = straight;
+  resumed.out_dir = dir / "cancelled";
+  resumed.resume = true;
+  const ShorteningSummary b = run_shortening(c, resumed);
+  REQUIRE(b.ok());
+  CHECK(b.start_step == 5000);
+  for (const char* f : {"timeseries.csv", "breaks.csv", "checkpoint.bin", "snapshots/all_0000010000.txt",
+                        "snapshots/bonds_0000010000.csv", "snapshots/stress_0000010000.csv"}) {
+    INFO(f);
+    CHECK(read_text(dir / "straight" / f) == read_text(dir / "cancelled" / f));
+  }
 }

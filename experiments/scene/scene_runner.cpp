@@ -167,6 +167,17 @@ RunSummary SceneRunner::Run() {
   while (world.step_count() < end_step) {
     if (!world.step()) {
       const WorldStatus& st = world.status();
+      if (st.state == WorldState::kCancelled) {
+        // solver/cancellation.h: the step was not taken, the state is whole: stop as an
+        // interrupt does, resumable.
+        summary.termination = RunTermination::kInterrupted;
+        summary.stop_reason.clear();
+        summary.message = st.message + "; checkpoint.bin holds that step (resume to continue)";
+        ScopedTimer t(output_time);
+        write_checkpoint(dir / "checkpoint.bin", world, fingerprint);
+        last_checkpoint = world.step_count();
+        break;
+      }
       summary.termination = st.state == WorldState::kParticleLost ? RunTermination::kParticleLost
                                                                   : RunTermination::kUnstable;
       summary.message = st.message;

@@ -564,6 +564,13 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
       break;
     }
     if (!world.step()) {
+      if (world.status().state == WorldState::kCancelled) {
+        // solver/cancellation.h: the step was not taken, the state is whole: as an interrupt.
+        sum.termination = ShorteningSummary::Termination::kInterrupted;
+        sum.message = world.status().message + " (checkpoint.bin holds that step: resume continues the run)";
+        write_outputs(false, true);
+        break;
+      }
       sum.termination = ShorteningSummary::Termination::kUnstable;
       sum.message = world.status().message + " (state in particles/unstable_<step>.csv)";
       std::filesystem::create_directories(particle_dir);
