@@ -91,6 +91,23 @@ void register_biaxial(py::module_& m) {
           mat = material::read_material_file(a.material);
         }
         apply_kwargs("biaxial", setters(), a, kwargs);
+        // The command line's checks (biaxial_command.cpp).
+        for (double p : a.pressures_mpa) check_positive("biaxial", "pressures_mpa", p);
+        if (a.seeds < 1) throw py::value_error("biaxial: seeds must be >= 1");
+        check_positive("biaxial", "width", a.width);
+        check_positive("biaxial", "height", a.height);
+        check_positive("biaxial", "compaction_mpa", a.compaction_mpa);
+        check_non_negative("biaxial", "preparation_friction", a.preparation_friction);
+        check_positive("biaxial", "strain_rate", a.strain_rate);
+        check_range("biaxial", "max_strain", a.max_strain, 1e-9, 0.999, false);
+        check_range("biaxial", "post_peak_stop", a.post_peak_stop, 0.0, 0.999, false);
+        check_positive("biaxial", "dt", a.dt);
+        if (a.dt_retries < 0) throw py::value_error("biaxial: dt_retries must be >= 0");
+        if (a.averaging_steps < 0) throw py::value_error("biaxial: averaging_steps must be >= 1 (0: the default, 100)");
+        check_non_negative("biaxial", "membrane_stiffness", a.membrane_stiffness);
+        check_non_negative("biaxial", "wall_friction", a.wall_friction);
+        check_non_negative("biaxial", "gravity", a.gravity);
+        if (a.threads < 0 || a.jobs < 0) throw py::value_error("biaxial: threads and jobs must be >= 0");
         check_choice("profile", a.profile, {"paper", "fast"});
         check_choice("boundary", a.boundary, {"rigid", "membrane"});
         check_choice("membrane_ends", a.membrane_ends, {"free", "anchored", "clamped"});

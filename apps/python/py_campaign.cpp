@@ -64,15 +64,17 @@ void register_campaign(py::module_& m) {
         info.command_line = "python: demcal.calibrate(" + campaign.string() +
                             (method.empty() ? "" : ", method=" + method) + (quick ? ", quick=True" : "") +
                             (resume ? ", resume=True" : "") + ", out=" + dir.string() + ")";
-        const calibration::CampaignResult r = run_interruptible([&] {
-          calibration::CampaignResult r = calibration::run_campaign(c, o);
-          if (r.status != calibration::CampaignResult::kInterrupted)
-            calibration::write_campaign_outputs(c, r, info, dir);
-          return r;
-        });
-        if (raised) {
-          clear_cancellation();
-          throw std::move(*raised);
+        calibration::CampaignResult r;
+        try {
+          r = run_interruptible([&] {
+            calibration::CampaignResult r = calibration::run_campaign(c, o);
+            if (r.status != calibration::CampaignResult::kInterrupted && !cancellation_requested())
+              calibration::write_campaign_outputs(c, r, info, dir);
+            return r;
+          });
+        } catch (py::error_already_set&) {
+          if (raised) throw std::move(*raised);  // the callback's error, not the KeyboardInterrupt it caused
+          throw;
         }
         py::dict summary = py::module_::import("json").attr("loads")(
             calibration::campaign_summary_json(c, r, info).dump());

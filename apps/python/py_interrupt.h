@@ -7,11 +7,14 @@
 // every simulation in progress (solver/cancellation.h: each World::step() then fails at
 // once), waits for `work` to return, clears the request and raises KeyboardInterrupt. Results
 // made during the cancellation are dropped by the caller; SuiteObjective never logs them.
-// A second Python thread's demcal call in the same process is cancelled too.
+// The request is process-wide: a demcal call running in another Python thread is cancelled
+// too, raises KeyboardInterrupt as well, and the request is cleared only when the last of
+// the calls under it has ended (so none of them can log or write a half-cancelled result).
 #pragma once
 
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -36,10 +39,16 @@ inline bool python_interrupt_pending(std::optional<pybind11::error_already_set>&
   return true;
 }
 
+namespace detail {
+/// The run_interruptible calls in progress, over every thread.
+inline std::atomic<int> interruptible_calls{0};
+}  // namespace detail
+
 template <typename Work>
 auto run_interruptible(Work&& work) -> decltype(work()) {
   namespace py = pybind11;
   using Result = decltype(work());
+  ++detail::interruptible_calls;
   std::optional<Result> result;
   std::exception_ptr failure;
   std::optional<py::error_already_set> raised;
@@ -73,8 +82,13 @@ auto run_interruptible(Work&& work) -> decltype(work()) {
     lock.unlock();
     worker.join();
   }
-  clear_cancellation();
+  const bool cancelled = cancellation_requested();
+  if (--detail::interruptible_calls == 0) clear_cancellation();
   if (raised) throw std::move(*raised);
+  if (cancelled) {  // another call's Ctrl-C (or a callback's error) cancelled this one's work
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
   if (failure) std::rethrow_exception(failure);
   return std::move(*result);
 }

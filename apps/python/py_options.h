@@ -5,7 +5,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -26,6 +28,23 @@ void apply_kwargs(const std::string& what, const Setters<Arguments>& setters, Ar
       throw pybind11::type_error(what + ": unknown option '" + key + "' (docs/python.md lists them)");
     it->second(a, item.second);
   }
+}
+
+/// The command line's checks of an option (CLI::PositiveNumber, NonNegativeNumber, Range):
+/// a ValueError naming `what` and `key` for v outside [lo, hi] ((lo, hi] when lo_open). NaN
+/// is "not given" and passes.
+inline void check_range(const std::string& what, const char* key, double v, double lo, double hi, bool lo_open) {
+  if (std::isnan(v)) return;
+  if ((lo_open ? v > lo : v >= lo) && v <= hi) return;
+  std::string range = (lo_open ? "> " : ">= ") + std::to_string(lo);
+  if (std::isfinite(hi)) range = "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  throw pybind11::value_error(what + ": " + key + " = " + std::to_string(v) + ": must be " + range);
+}
+inline void check_positive(const std::string& what, const char* key, double v) {
+  check_range(what, key, v, 0.0, std::numeric_limits<double>::infinity(), true);
+}
+inline void check_non_negative(const std::string& what, const char* key, double v) {
+  check_range(what, key, v, 0.0, std::numeric_limits<double>::infinity(), false);
 }
 
 }  // namespace demcal::python

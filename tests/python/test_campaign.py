@@ -36,6 +36,14 @@ def evaluations(path):
     return [[r[k] for k in keep] for r in rows]
 
 
+def history(folder):
+    """history.csv without its elapsed-time column."""
+    rows = list(csv.reader(line for line in (folder / "history.csv").read_text().splitlines()
+                           if line and not line.startswith("#")))
+    keep = [k for k, name in enumerate(rows[0]) if "elapsed" not in name and "time" not in name]
+    return [[r[k] for k in keep] for r in rows]
+
+
 def comparable(summary):
     def strip(o):
         if isinstance(o, dict):
@@ -71,6 +79,7 @@ def test_the_campaign_is_the_command_s(campaign, demcal_command):
     assert comparable(json.loads((root / "py" / "summary.json").read_text())) == \
         comparable(json.loads((root / "cli" / "summary.json").read_text()))
     assert comparable(r) == comparable(json.loads((root / "py" / "summary.json").read_text()))
+    assert history(root / "py") == history(root / "cli")
     # The log is never overwritten.
     with pytest.raises(ValueError, match="resume=True"):
         demcal.calibrate(path, out=root / "py")
@@ -107,4 +116,30 @@ def test_a_campaign_dict_runs_and_an_objective_takes_one(source, tmp_path):
     bad = dict(campaign, method={"name": "simplex"})
     with pytest.raises(demcal.ConfigError) as e:
         demcal.calibrate(bad, out=tmp_path / "bad")
-    assert e.value.key == "method.name" or "name" in e.value.key
+    assert e.value.key == "method.name" and "simplex" in str(e.value)
+    # An existing campaign's folder is refused before its inputs are touched.
+    before = (tmp_path / "dict" / "inputs" / "campaign.toml").read_bytes()
+    with pytest.raises(ValueError, match="resume=True"):
+        demcal.calibrate(dict(campaign, name="another"), out=tmp_path / "dict")
+    assert (tmp_path / "dict" / "inputs" / "campaign.toml").read_bytes() == before
+
+
+def test_ctrl_c_during_the_validation_writes_no_result(source, tmp_path):
+    material = demcal.read_material(source / "data/materials/li2022.toml")
+    campaign = tiny_campaign(source, material)
+    campaign["method"]["max_evaluations"] = 1
+    campaign["validation"] = {"seeds": [2, 3]}
+    out = tmp_path / "validation"
+
+    def interrupt_at_validation(line):
+        if line.startswith("validation of"):
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        demcal.calibrate(campaign, out=out, progress=interrupt_at_validation)
+    assert len(evaluations(out / "evaluations.csv")) == 1 + 1
+    for name in ("summary.json", "report.md", "history.csv", "calibrated_material.toml"):
+        assert not (out / name).exists(), name
+    r = demcal.calibrate(campaign, out=out, resume=True)
+    assert r["simulations_run"] == 0 and r["validation"]["status"] != "tests_failed"
+    assert len(r["validation"]["seeds"]) == 2

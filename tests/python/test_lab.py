@@ -63,8 +63,9 @@ def test_the_test_is_the_command_s(test, material, cli, options, source, tmp_pat
         for name, path in seed["tables"].items():
             header, values = curve_columns(tmp_path / "cli" / path)
             assert list(seed["table_data"][name]) == header
-            if len(values):
-                np.testing.assert_array_equal(seed["table_data"][name][header[0]], values[:, 0])
+            for k, column in enumerate(header):
+                np.testing.assert_array_equal(seed["table_data"][name][column],
+                                              values[:, k] if len(values) else np.empty(0))
     # The table: one row per seed, the properties in SI units.
     prop = {"ucs": "ucs", "brazilian": "tensile_strength", "repose": "repose_angle_deg"}[test]
     assert list(r["table"]["seed"]) == [s["seed"] for s in r["seeds"]]
@@ -97,17 +98,58 @@ def test_bad_lab_options_are_named(source, monkeypatch):
         demcal.repose(SAND, width=0.004, height=0.002)
     with pytest.raises(demcal.ConfigError):
         demcal.ucs("data/materials/no_such.toml")
+    # The command line's range checks (lab_command.cpp).
+    with pytest.raises(ValueError, match="dt"):
+        demcal.ucs(ROCK, dt=0.0)
+    with pytest.raises(ValueError, match="post_peak_stop"):
+        demcal.brazilian(ROCK, post_peak_stop=0.995)
+    with pytest.raises(ValueError, match="dt_safety"):
+        demcal.repose(SAND, dt_safety=1e-4)
+    with pytest.raises(ValueError, match="max_strain"):
+        demcal.biaxial(ROCK, max_strain=1.5)
+
+
+def test_ctrl_c_cancels_a_call_in_another_thread_too(source, monkeypatch):
+    """The request is process-wide: a lab test in a second Python thread raises as well (the
+    scene runner's and the shortening's side of it, a checkpointed stop, is tested in C++)."""
+    import os
+    import signal
+    import threading
+    monkeypatch.chdir(source)
+    outcome = {}
+
+    def other():
+        try:
+            demcal.ucs(ROCK, seeds=2, jobs=1)
+            outcome["ucs"] = "finished"
+        except KeyboardInterrupt:
+            outcome["ucs"] = "KeyboardInterrupt"
+
+    thread = threading.Thread(target=other)
+    thread.start()
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        demcal.ucs(ROCK, seeds=2, jobs=1)
+    thread.join()
+    timer.cancel()
+    assert outcome["ucs"] == "KeyboardInterrupt"
+    # Both calls over, the request is cleared: the next call runs in full.
+    assert demcal.ucs(ROCK, width=2000.0, height=4000.0)["status"] == "ok"
 
 
 def test_ctrl_c_cancels_the_tests_and_writes_no_summary(source, tmp_path, monkeypatch):
     import os
     import signal
     import threading
+    import time
     monkeypatch.chdir(source)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
+    t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        demcal.ucs(ROCK, out=tmp_path / "ucs", seeds=3)  # three 4 km x 8 km specimens: seconds each
+        demcal.ucs(ROCK, out=tmp_path / "ucs", seeds=4, jobs=2)  # 4 km x 8 km specimens: about 4 s each
+    assert time.monotonic() - t0 < 2.5  # cancelled within a step, not at the tests' end
     timer.cancel()
     assert not (tmp_path / "ucs" / "summary.json").exists()
     assert (tmp_path / "ucs" / "material.toml").exists()  # written before the tests, as the command does

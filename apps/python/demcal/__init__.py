@@ -204,15 +204,19 @@ def calibrate(campaign, out=None, method=None, quick=False, resume=False, progre
     campaign: a campaign file, or a dict as demcal.campaign_file takes (written into
     OUT/inputs). method: replaces the file's (``--method``); quick: its [quick] preset.
     progress(line): the command's progress lines. A folder that holds an evaluations.csv is
-    refused unless resume=True, which takes the known points from it. Ctrl-C stops the campaign
-    after the batch of evaluations in progress, with every finished one in evaluations.csv,
-    and raises KeyboardInterrupt; resume=True continues it.
+    refused unless resume=True, which takes the known points from it. Ctrl-C cancels the
+    evaluations in progress at once (they are not logged) and stops the campaign, with every
+    finished evaluation in evaluations.csv and no other file written, and raises
+    KeyboardInterrupt; resume=True continues it.
     Returns summary.json as a dict (calibration/campaign_report.h; SI units), with "out".
     """
     import os
     if isinstance(campaign, dict):
         if out is None:
             raise ValueError("calibrate: a campaign given as a dict needs an out folder")
+        log = os.path.join(os.fspath(out), "evaluations.csv")
+        if not resume and os.path.exists(log):  # refused before its inputs are overwritten
+            raise ValueError(f"calibrate: {log} exists: give resume=True to continue that campaign, or another out")
         campaign = campaign_file(campaign, os.path.join(os.fspath(out), "inputs"))
     return _calibrate(campaign, out=out, method=method or "", quick=quick, resume=resume, progress=progress)
 
