@@ -255,7 +255,7 @@ py::object stress_dict(const cli::AnalyzeOutcome& res) {
   } else {
     d["breaks"] = py::none();
   }
-  d["summary"] = py::module_::import("json").attr("loads")(fr.summary.dump());
+  d["summary"] = json_to_python(fr.summary);
   return d;
 }
 

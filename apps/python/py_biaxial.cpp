@@ -82,14 +82,7 @@ void register_biaxial(py::module_& m) {
       [](py::object material_arg, std::optional<std::filesystem::path> out, py::object progress,
          py::kwargs kwargs) {
         BiaxialArguments a;
-        material::DemMaterial mat;
-        if (py::isinstance<material::DemMaterial>(material_arg)) {
-          mat = material_arg.cast<material::DemMaterial>();
-          a.material = "<python: demcal.Material '" + mat.name + "'>";
-        } else {
-          a.material = material_arg.cast<std::filesystem::path>().string();
-          mat = material::read_material_file(a.material);
-        }
+        const material::DemMaterial mat = material_argument(material_arg, &a.material);
         apply_kwargs("biaxial", setters(), a, kwargs);
         // The command line's checks (biaxial_command.cpp).
         for (double p : a.pressures_mpa) check_positive("biaxial", "pressures_mpa", p);
@@ -139,8 +132,7 @@ void register_biaxial(py::module_& m) {
         });
         if (r.status == calibration::BiaxialSuiteResult::kInvalidInput)
           throw py::value_error("biaxial: " + r.message);
-        return py::module_::import("json").attr("loads")(
-            calibration::suite_summary_json(r, o, a.material).dump());
+        return json_to_python(calibration::suite_summary_json(r, o, a.material));
       },
       py::arg("material"), py::arg("out") = py::none(), py::arg("progress") = py::none());
 }

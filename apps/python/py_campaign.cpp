@@ -76,8 +76,7 @@ void register_campaign(py::module_& m) {
           if (raised) throw std::move(*raised);  // the callback's error, not the KeyboardInterrupt it caused
           throw;
         }
-        py::dict summary = py::module_::import("json").attr("loads")(
-            calibration::campaign_summary_json(c, r, info).dump());
+        py::dict summary = json_to_python(calibration::campaign_summary_json(c, r, info));
         summary["out"] = dir.string();
         return summary;
       },

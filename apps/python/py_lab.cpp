@@ -108,48 +108,43 @@ const Setters<ReposeArguments>& repose_setters() {
   return s;
 }
 
-// The command line's checks of the options given (lab_command.cpp); NaN is "not given".
-void positive(const char* test, const char* key, double v) { check_positive(test, key, v); }
-void non_negative(const char* test, const char* key, double v) { check_non_negative(test, key, v); }
-void check(const char* test, const char* key, double v, double lo, double hi, bool lo_open) {
-  check_range(test, key, v, lo, hi, lo_open);
-}
-
+// The command line's checks of the options given (lab_command.cpp; py_options.h); NaN is
+// "not given".
 void check_seed_options(const char* test, const LabArguments& a) {
   if (a.seeds < 1) throw py::value_error(std::string(test) + ": seeds must be >= 1");
   if (a.threads < 0 || a.jobs < 0) throw py::value_error(std::string(test) + ": threads and jobs must be >= 0");
 }
 void check_platen_options(const char* test, const LabArguments& a) {
   check_seed_options(test, a);
-  positive(test, "compaction_mpa", a.compaction_mpa);
-  positive(test, "dt", a.dt);
+  check_positive(test, "compaction_mpa", a.compaction_mpa);
+  check_positive(test, "dt", a.dt);
   if (a.dt_retries < 0) throw py::value_error(std::string(test) + ": dt_retries must be >= 0");
-  non_negative(test, "wall_friction", a.wall_friction);
-  positive(test, "seating_mpa", a.seating_mpa);
-  check(test, "post_peak_stop", a.stop_fraction, 0.01, 0.99, false);
+  check_non_negative(test, "wall_friction", a.wall_friction);
+  check_positive(test, "seating_mpa", a.seating_mpa);
+  check_range(test, "post_peak_stop", a.stop_fraction, 0.01, 0.99, false);
 }
 void check_ranges(const char* test, const UcsArguments& a) {
   check_platen_options(test, a);
-  positive(test, "strain_rate", a.strain_rate);
-  positive(test, "width", a.width);
-  positive(test, "height", a.height);
-  check(test, "max_strain", a.max_strain, 1e-6, 0.999, false);
+  check_positive(test, "strain_rate", a.strain_rate);
+  check_positive(test, "width", a.width);
+  check_positive(test, "height", a.height);
+  check_range(test, "max_strain", a.max_strain, 1e-6, 0.999, false);
 }
 void check_ranges(const char* test, const BrazilianArguments& a) {
   check_platen_options(test, a);
-  positive(test, "loading_rate", a.loading_rate);
-  positive(test, "diameter", a.diameter);
+  check_positive(test, "loading_rate", a.loading_rate);
+  check_positive(test, "diameter", a.diameter);
 }
 void check_ranges(const char* test, const ReposeArguments& a) {
   check_seed_options(test, a);
-  non_negative(test, "friction", a.friction);
-  non_negative(test, "base_friction", a.base_friction);
+  check_non_negative(test, "friction", a.friction);
+  check_non_negative(test, "base_friction", a.base_friction);
   for (const auto& [key, v] : {std::pair<const char*, double>{"width", a.width}, {"height", a.height},
                                {"base_length", a.base_length}, {"gravity", a.gravity},
                                {"compaction_pa", a.compaction_pa}, {"dt", a.dt}, {"max_time", a.max_time},
                                {"rest_energy_ratio", a.rest_energy_ratio}, {"rest_window", a.rest_window}})
-    positive(test, key, v);
-  check(test, "dt_safety", a.dt_safety, 1e-3, 1.0, false);
+    check_positive(test, key, v);
+  check_range(test, "dt_safety", a.dt_safety, 1e-3, 1.0, false);
 }
 
 /// The arguments of a test from the keyword arguments, and its material (a demcal.Material
@@ -159,14 +154,7 @@ material::DemMaterial lab_arguments(const char* test, const Setters<A>& setters,
                                     const py::kwargs& kwargs, std::string* file) {
   apply_kwargs(test, setters, a, kwargs);
   check_ranges(test, a);
-  material::DemMaterial m;
-  if (py::isinstance<material::DemMaterial>(arg)) {
-    m = arg.cast<material::DemMaterial>();
-    *file = "<python: demcal.Material '" + m.name + "'>";
-  } else {
-    *file = arg.cast<std::filesystem::path>().string();
-    m = material::read_material_file(*file);
-  }
+  material::DemMaterial m = material_argument(arg, file);
   a.material = *file;
   return m;
 }
@@ -217,7 +205,7 @@ py::object run_lab(const std::string& test, const lab::LabTestFunction& function
   // As the command: invalid input (options, or e.g. a specimen too small for its particles) is
   // an error, raised after the files are written.
   if (r.status == lab::LabResult::kInvalidInput) throw py::value_error(test + ": " + r.message);
-  py::object summary = py::module_::import("json").attr("loads")(lab::lab_summary_json(r, material_file).dump());
+  py::object summary = json_to_python(lab::lab_summary_json(r, material_file));
   py::list seeds = summary["seeds"];
   for (std::size_t k = 0; k < r.seeds.size(); ++k) {
     py::dict entry = seeds[k];

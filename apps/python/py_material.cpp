@@ -82,6 +82,20 @@ std::string material_text(const material::DemMaterial& m, const std::string& hea
 
 }  // namespace
 
+py::object json_to_python(const nlohmann::ordered_json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+material::DemMaterial material_argument(const py::handle& arg, std::string* name) {
+  if (py::isinstance<material::DemMaterial>(arg)) {
+    material::DemMaterial m = arg.cast<material::DemMaterial>();
+    *name = "<python: demcal.Material '" + m.name + "'>";
+    return m;
+  }
+  *name = arg.cast<std::filesystem::path>().string();
+  return material::read_material_file(*name);
+}
+
 void register_material(py::module_& m) {
   py::class_<material::DemMaterial>(m, "Material",
                                     "A DEM material (docs/materials.md): contact, bonds, particle sizes.")

@@ -69,10 +69,6 @@ py::array_t<T> view_array(const std::vector<T>& v, py::handle owner) {
   return a;
 }
 
-py::object json_to_python(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
-
 }  // namespace
 
 void register_scene(py::module_& m) {

@@ -33,13 +33,9 @@ void register_shortening(py::module_& m) {
          py::object material, bool resume, bool overwrite, int threads, py::object progress) {
         shortening::SandboxConfig c = shortening::read_sandbox_config(config);
         if (!material.is_none()) {
-          if (py::isinstance<material::DemMaterial>(material)) {
-            const material::DemMaterial mat = material.cast<material::DemMaterial>();
-            shortening::replace_material(c, "<python: demcal.Material '" + mat.name + "'>", mat);
-          } else {
-            const std::filesystem::path file = material.cast<std::filesystem::path>();
-            shortening::replace_material(c, file, material::read_material_file(file));
-          }
+          std::string name;
+          const material::DemMaterial mat = material_argument(material, &name);
+          shortening::replace_material(c, name, mat);
         }
         if (resume && overwrite)
           throw py::value_error("shortening: resume and overwrite exclude each other");
@@ -71,7 +67,7 @@ void register_shortening(py::module_& m) {
           s = shortening::run_shortening(c, o);
         }
         if (raised) throw std::move(*raised);
-        return py::module_::import("json").attr("loads")(s.ToJson().dump());
+        return json_to_python(s.ToJson());
       },
       py::arg("config"), py::arg("out") = py::none(), py::arg("from_") = py::none(),
       py::arg("total_shortening") = py::none(), py::arg("material") = py::none(),
