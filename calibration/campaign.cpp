@@ -322,6 +322,9 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     return r;
   };
   if (tracker.interrupted()) return interrupted("during the search");
+  // After the search the interrupt is asked after each phase: the search asked it after its
+  // last batch, and a Ctrl-C's cancellation ends a phase at once (solver/cancellation.h).
+  const auto interrupt_asked = [&] { return o.interrupt && o.interrupt(); };
   if (!r.has_best) {
     r.status = CampaignResult::kFailed;
     r.message = "no successful evaluation (" + method_message + ")";
@@ -339,12 +342,11 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     r.diagnosis = diagnose(c, r, tracker.successes());
   }
   // The calibrated material on fresh specimens (on this process's cores; with MPI on rank 0).
-  if (!c.validation.seeds.empty() && o.interrupt && o.interrupt()) return interrupted("before the validation");
   if (!c.validation.seeds.empty()) {
     if (o.progress) o.progress("validation of the calibrated material on " + std::to_string(c.validation.seeds.size()) +
                                " fresh seeds ...");
     r.validation = validate(f.material(r.best.parameters), c.tests, c.targets, c.validation.seeds, local.cores());
-    if (o.interrupt && o.interrupt()) return interrupted("during the validation");
+    if (interrupt_asked()) return interrupted("during the validation");
     if (o.progress) {
       std::string line = "validation: " + r.validation.status + ",";
       for (const TargetValidation& t : r.validation.targets)
@@ -372,7 +374,6 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
     r.confidence.noise = from;
     r.confidence.seeds = static_cast<int>(K);
     // The Bayesian posterior on the surrogate, with the same noise (posterior.h).
-    if (c.bayesian.enabled && o.interrupt && o.interrupt()) return interrupted("before the posterior");
     if (c.bayesian.enabled) {
       if (o.progress) o.progress("posterior on the surrogate (" + std::to_string(c.bayesian.iterations) + " rounds of " +
                                  std::to_string(c.bayesian.points_per_iteration) + " simulations) ...");
@@ -392,7 +393,7 @@ CampaignResult run_campaign(const CampaignConfig& c, const CampaignRunOptions& o
       };
       r.posterior = posterior_filter(c.space, c.targets, r.best_unit, tracker.observed(), noise, steps, c.bayesian,
                                      simulate);
-      if (o.interrupt && o.interrupt()) return interrupted("during the posterior");
+      if (interrupt_asked()) return interrupted("during the posterior");
       if (o.progress) o.progress("posterior: " + r.posterior.message);
     }
   }

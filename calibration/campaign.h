@@ -35,8 +35,8 @@ struct CampaignRunOptions {
   BatchRunner* runner = nullptr;     ///< where batches run; nullptr = all local cores
   /// One line per finished evaluation (and a few more), for the terminal. Optional.
   std::function<void(const std::string&)> progress;
-  /// Asked before each batch of evaluations and after it (and before and after the validation
-  /// and the posterior) when set; true stops the campaign there with status kInterrupted. Every
+  /// Asked before each batch of evaluations and after it (and after the validation and the
+  /// posterior) when set; true stops the campaign there with status kInterrupted. Every
   /// evaluation that finished is in evaluations.csv, so `resume` continues the campaign. A
   /// batch in progress runs to its end. The command never sets it (the Python module does,
   /// for Ctrl-C).

@@ -163,19 +163,22 @@ RunSummary SceneRunner::Run() {
   double particle_steps = 0.0;
   int64_t last_checkpoint = options_.resume ? world.step_count() : -1;
   summary.stop_reason = end_reason;
+  // An interrupt (RunOptions::interrupt) or a cancelled step (solver/cancellation.h: the step
+  // was not taken, the state is whole) stops the run at a whole step, resumable.
+  auto stop_interrupted = [&](const std::string& message) {
+    summary.termination = RunTermination::kInterrupted;
+    summary.stop_reason.clear();
+    summary.message = message;
+    ScopedTimer t(output_time);
+    write_checkpoint(dir / "checkpoint.bin", world, fingerprint);
+    last_checkpoint = world.step_count();
+  };
   const Clock::time_point t_loop = Clock::now();
   while (world.step_count() < end_step) {
     if (!world.step()) {
       const WorldStatus& st = world.status();
       if (st.state == WorldState::kCancelled) {
-        // solver/cancellation.h: the step was not taken, the state is whole: stop as an
-        // interrupt does, resumable.
-        summary.termination = RunTermination::kInterrupted;
-        summary.stop_reason.clear();
-        summary.message = st.message + "; checkpoint.bin holds that step (resume to continue)";
-        ScopedTimer t(output_time);
-        write_checkpoint(dir / "checkpoint.bin", world, fingerprint);
-        last_checkpoint = world.step_count();
+        stop_interrupted(st.message + "; checkpoint.bin holds that step (resume to continue)");
         break;
       }
       summary.termination = st.state == WorldState::kParticleLost ? RunTermination::kParticleLost
@@ -210,13 +213,7 @@ RunSummary SceneRunner::Run() {
     progress.update(s, particle_steps);
     if (last) break;
     if (options_.interrupt && s % options_.interrupt_every == 0 && options_.interrupt()) {
-      summary.termination = RunTermination::kInterrupted;
-      summary.stop_reason.clear();
-      summary.message = "interrupted at step " + std::to_string(s) +
-                        "; checkpoint.bin holds it (resume to continue)";
-      ScopedTimer t(output_time);
-      write_checkpoint(dir / "checkpoint.bin", world, fingerprint);
-      last_checkpoint = s;
+      stop_interrupted("interrupted at step " + std::to_string(s) + "; checkpoint.bin holds it (resume to continue)");
       break;
     }
   }

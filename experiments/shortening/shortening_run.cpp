@@ -555,20 +555,23 @@ ShorteningSummary run_shortening(const SandboxConfig& c, const ShorteningRunOpti
   });
   double particle_steps = 0.0;
   const Clock::time_point t_loop = Clock::now();
+  // An interrupt (ShorteningRunOptions::interrupt) or a cancelled step (solver/cancellation.h:
+  // the step was not taken, the state is whole) stops the run at a whole step, resumable.
+  // timeseries.csv and breaks.csv are flushed row by row: the checkpoint is all that is missing.
+  auto stop_interrupted = [&](const std::string& message) {
+    sum.termination = ShorteningSummary::Termination::kInterrupted;
+    sum.message = message;
+    write_outputs(false, true);
+  };
   while (world.step_count() < end_step) {
     if (o.interrupt && world.step_count() % o.interrupt_every == 0 && o.interrupt()) {
-      sum.termination = ShorteningSummary::Termination::kInterrupted;
-      sum.message = "interrupted at step " + std::to_string(world.step_count()) +
-                    " (checkpoint.bin holds it: resume continues the run)";
-      write_outputs(false, true);  // timeseries.csv and breaks.csv are flushed row by row
+      stop_interrupted("interrupted at step " + std::to_string(world.step_count()) +
+                       " (checkpoint.bin holds it: resume continues the run)");
       break;
     }
     if (!world.step()) {
       if (world.status().state == WorldState::kCancelled) {
-        // solver/cancellation.h: the step was not taken, the state is whole: as an interrupt.
-        sum.termination = ShorteningSummary::Termination::kInterrupted;
-        sum.message = world.status().message + " (checkpoint.bin holds that step: resume continues the run)";
-        write_outputs(false, true);
+        stop_interrupted(world.status().message + " (checkpoint.bin holds that step: resume continues the run)");
         break;
       }
       sum.termination = ShorteningSummary::Termination::kUnstable;
