@@ -17,19 +17,30 @@ namespace {
 
 const std::filesystem::path kBeam = std::filesystem::path(DEMCAL_SOURCE_DIR) / "data" / "scenes" / "bonded_beam.toml";
 
-}  // namespace
-
-TEST_CASE("a resumed run finishes bitwise identical to an uninterrupted one", "[scene]") {
-  // The beam pulled 4 x faster than in the example: its bonds break near step 4,000, in the
-  // second half of the run.
-  const auto dir = scene_tmp_dir("restart");
+// The beam pulled 4 x faster than in the example: its bonds break near step 4,000, in the
+// second half of a 4,500-step run.
+demcal::scene::SceneDescription fast_beam() {
   auto scene = load_scene(kBeam);
   for (auto& g : scene.setup.groups)
     if (g.name == "puller") g.velocity.x *= 4.0;
-  RunOptions straight;
-  straight.quiet = true;
-  straight.output_dir = dir / "straight";
-  straight.steps = 4500;
+  return scene;
+}
+
+// 4,500 steps into `dir`, quietly.
+RunOptions straight_run(const std::filesystem::path& dir) {
+  RunOptions o;
+  o.quiet = true;
+  o.output_dir = dir;
+  o.steps = 4500;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a resumed run finishes bitwise identical to an uninterrupted one", "[scene]") {
+  const auto dir = scene_tmp_dir("restart");
+  const auto scene = fast_beam();
+  const RunOptions straight = straight_run(dir / "straight");
   const auto a = run_scene(scene, straight);
   REQUIRE(a.ok());
   REQUIRE(a.bonds_broken > 0);
@@ -144,13 +155,8 @@ TEST_CASE("a run cancelled from outside stops as interrupted and resumes bitwise
   // if nothing had happened. The request is made from the interrupt hook at step 2,000 (which
   // itself answers "go on"), so the test does not depend on timing.
   const auto dir = scene_tmp_dir("restart_cancelled");
-  auto scene = load_scene(kBeam);
-  for (auto& g : scene.setup.groups)
-    if (g.name == "puller") g.velocity.x *= 4.0;
-  RunOptions straight;
-  straight.quiet = true;
-  straight.output_dir = dir / "straight";
-  straight.steps = 4500;
+  const auto scene = fast_beam();
+  const RunOptions straight = straight_run(dir / "straight");
   REQUIRE(run_scene(scene, straight).ok());
 
   RunOptions cancelled = straight;
